@@ -1,0 +1,55 @@
+//! The command-line grammar (clap derive). Each command's options live with its module.
+
+use crate::commands::{dataset_generate, dataset_info, run, sensor, sim_sensor};
+use clap::{Parser, Subcommand};
+
+/// Leg tracking and gait analysis for robotic walkers from a 2D LiDAR.
+#[derive(Debug, Parser)]
+#[command(name = "ltgad", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Top-level commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The live pipeline: stream the sensor (or, with none named, a simulated walking user),
+    /// find the legs' points and rasterise them, reporting as it goes.
+    Run(run::Args),
+    /// Simulators: a Hokuyo sensor speaking SCIP 2.0.
+    #[command(subcommand)]
+    Sim(SimCommand),
+    /// Talk to a real (or simulated) Hokuyo sensor.
+    #[command(subcommand)]
+    Sensor(SensorCommand),
+    /// LTGAD-format recordings: inspect and generate.
+    #[command(subcommand)]
+    Dataset(DatasetCommand),
+}
+
+/// `ltgad sim ...`
+#[derive(Debug, Subcommand)]
+pub enum SimCommand {
+    /// Serve a simulated Hokuyo on TCP or a pseudo-terminal until interrupted.
+    Sensor(sim_sensor::Args),
+}
+
+/// `ltgad sensor ...`
+#[derive(Debug, Subcommand)]
+pub enum SensorCommand {
+    /// Print the sensor's version, parameters and status.
+    Info(sensor::InfoArgs),
+    /// Stream scans and print them.
+    Scan(sensor::ScanArgs),
+}
+
+/// `ltgad dataset ...`
+#[derive(Debug, Subcommand)]
+pub enum DatasetCommand {
+    /// Frames, segments and gait-class shares of recordings.
+    Info(dataset_info::Args),
+    /// Generate a labelled LTGAD recording with the walker simulator.
+    Generate(dataset_generate::Args),
+}

@@ -1,0 +1,21 @@
+//! One module per command; [`dispatch`] routes a parsed command to it.
+
+pub mod dataset_generate;
+pub mod dataset_info;
+pub mod run;
+pub mod sensor;
+pub mod sim_sensor;
+
+use crate::cli::{Command, DatasetCommand, SensorCommand, SimCommand};
+
+/// Runs one parsed command.
+pub fn dispatch(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Run(args) => run::run(args),
+        Command::Sim(SimCommand::Sensor(args)) => sim_sensor::run(args),
+        Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
+        Command::Sensor(SensorCommand::Scan(args)) => sensor::scan(args),
+        Command::Dataset(DatasetCommand::Info(args)) => dataset_info::run(args),
+        Command::Dataset(DatasetCommand::Generate(args)) => dataset_generate::run(args),
+    }
+}

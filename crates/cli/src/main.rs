@@ -1,0 +1,16 @@
+//! `ltgad`: the command-line entry point. The only place that picks exit codes:
+//! 0 success, 1 runtime error (message on stderr), 2 usage error (clap's own).
+
+mod cli;
+mod commands;
+mod scene;
+
+use clap::Parser;
+
+fn main() {
+    let cli = cli::Cli::parse();
+    if let Err(err) = commands::dispatch(cli.command) {
+        eprintln!("ltgad: error: {err:#}");
+        std::process::exit(1);
+    }
+}

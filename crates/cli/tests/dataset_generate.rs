@@ -1,0 +1,160 @@
+//! `ltgad dataset generate` end to end: the built binary writes a recording folder that the
+//! dataset reader reads back, identical to the simulator's output in memory.
+
+use std::path::Path;
+use std::process::Command;
+
+fn ltgad(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ltgad"))
+        .args(args)
+        .output()
+        .expect("run ltgad")
+}
+
+fn rows(dir: &Path, file: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+    text.lines().map(str::to_owned).collect()
+}
+
+#[test]
+fn generates_a_readable_labelled_recording() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("sim");
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--frames",
+        "300",
+        "--seed",
+        "4",
+        "--sensor",
+        "utm-30lx",
+        "--occlusions",
+        "--truth",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("wrote 300 frames") && stdout.contains("UTM-30LX"),
+        "{stdout}"
+    );
+
+    for file in [
+        "laserpoints.csv",
+        "centers.csv",
+        "gait_states.csv",
+        "walker_truth.csv",
+    ] {
+        assert_eq!(rows(&dir, file).len(), 300, "{file}");
+    }
+    assert_eq!(rows(&dir, "valid.txt"), ["0 299"]);
+    assert_eq!(rows(&dir, "gait_valid.txt"), ["0 299"]);
+    assert!(rows(&dir, "gait_states.csv")
+        .iter()
+        .all(|c| ["1", "2", "3", "4"].contains(&c.as_str())));
+    let truth = rows(&dir, "walker_truth.csv");
+    assert!(
+        truth.iter().all(|r| r.split(',').count() == 6),
+        "{}",
+        truth[0]
+    );
+
+    let back = dataset::read_recording(&dir).unwrap();
+    let mut options = walker::Options {
+        model: scip::Model::Utm30lx,
+        frames: 300,
+        seed: 4,
+        ..walker::Options::default()
+    };
+    options.heading.occlusions = true;
+    let sim = walker::simulate(&options).unwrap();
+    assert_eq!(back.points, sim.recording.points);
+    assert_eq!(back.frame_starts, sim.recording.frame_starts);
+    assert_eq!(back.centers, sim.recording.centers);
+    assert_eq!(back.gait, sim.recording.gait);
+    assert_eq!(back.segments, sim.recording.segments);
+    let hidden_rows = truth
+        .iter()
+        .filter(|r| r.split(',').skip(4).any(|n| n == "0"))
+        .count();
+    let hidden = sim.hidden.iter().filter(|h| h[0] || h[1]).count();
+    assert_eq!(hidden_rows, hidden);
+}
+
+#[test]
+fn options_change_the_output_and_bad_values_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, stance) in [(&a, "0.6"), (&b, "0.7")] {
+        let out = ltgad(&[
+            "dataset",
+            "generate",
+            "--out",
+            dir.to_str().unwrap(),
+            "--frames",
+            "2000",
+            "--clean",
+            "--stance",
+            stance,
+            "--centre-offset",
+            "0.015",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let ds = |dir: &Path| {
+        let g = rows(dir, "gait_states.csv");
+        g.iter().filter(|c| *c == "1" || *c == "3").count() as f64 / g.len() as f64
+    };
+    // Double support is 2·(stance − 0.5) of the cycle.
+    assert!(
+        (ds(&a) - 0.2).abs() < 0.04 && (ds(&b) - 0.4).abs() < 0.04,
+        "{} {}",
+        ds(&a),
+        ds(&b)
+    );
+    assert!(!a.join("walker_truth.csv").exists());
+
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        a.to_str().unwrap(),
+        "--stance",
+        "0.3",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("gait.stance_fraction") && err.contains("0.3"),
+        "{err}"
+    );
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        a.to_str().unwrap(),
+        "--sensor",
+        "XYZ",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("UBG-04LX-F01"));
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        a.to_str().unwrap(),
+        "--frames",
+        "0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

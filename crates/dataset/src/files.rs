@@ -1,0 +1,13 @@
+//! The file names of a recording folder (see the LTGAD format description).
+
+/// Laser points, one row per frame: `x1,y1,x2,y2,...` metres, zero-padded (`0,0` is no point).
+pub const LASERPOINTS: &str = "laserpoints.csv";
+/// Leg centres, one row per frame: `x_right,y_right,x_left,y_left` metres, `0,0,0,0` unlabelled.
+pub const CENTERS: &str = "centers.csv";
+/// Gait codes, one row per frame: 0 unlabelled, 1-4 (optional, with [`GAIT_VALID`]).
+pub const GAIT_STATES: &str = "gait_states.csv";
+/// Tracking segments, one inclusive `start end` range per line.
+pub const VALID: &str = "valid.txt";
+/// Ranges whose gait labels are usable, one inclusive `start end` range per line (optional, with
+/// [`GAIT_STATES`]).
+pub const GAIT_VALID: &str = "gait_valid.txt";

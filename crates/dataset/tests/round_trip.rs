@@ -1,0 +1,229 @@
+//! Writing then reading gives back the same recording, bit for bit; the reader tolerates headers,
+//! CRLF, trailing empty lines and both range syntaxes.
+
+mod common;
+
+use common::{write_fixture, FILES};
+use dataset::{read_recording, write_recording, ErrorKind, Recording, Segment};
+
+/// A deterministic generator of awkward finite floats (no external randomness).
+struct Bits(u64);
+
+impl Bits {
+    fn next(&mut self) -> u32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 32) as u32
+    }
+
+    /// Any finite f32: random bit patterns (subnormals, huge values, -0) and walker-range values.
+    fn float(&mut self) -> f32 {
+        loop {
+            let bits = self.next();
+            let v = if bits.is_multiple_of(3) {
+                f32::from_bits(self.next())
+            } else {
+                (bits as f32 / u32::MAX as f32) * 2.0 - 1.0
+            };
+            if v.is_finite() {
+                return v;
+            }
+        }
+    }
+}
+
+fn bits<const N: usize>(rows: &[[f32; N]]) -> Vec<[u32; N]> {
+    rows.iter().map(|r| r.map(f32::to_bits)).collect()
+}
+
+fn generated(frames: usize) -> Recording {
+    let mut g = Bits(7);
+    let mut rec = Recording::new("generated");
+    for i in 0..frames {
+        let n = (g.next() % 40) as usize * usize::from(i % 5 != 0);
+        let points: Vec<[f32; 2]> = (0..n)
+            .map(|_| [g.float(), g.float()])
+            .filter(|&[x, y]| !(x == 0.0 && y == 0.0))
+            .collect();
+        rec.push_frame(points, [g.float(), g.float(), g.float(), g.float()]);
+    }
+    rec.points.push([-0.0, 1e-45]);
+    *rec.frame_starts.last_mut().unwrap() += 1;
+    rec.gait = Some((0..frames).map(|_| (g.next() % 5) as u8).collect());
+    rec.segments = vec![
+        Segment { start: 0, end: 9 },
+        Segment {
+            start: 12,
+            end: frames - 1,
+        },
+    ];
+    rec.gait_segments = vec![Segment { start: 3, end: 3 }, Segment { start: 5, end: 40 }];
+    rec
+}
+
+#[test]
+fn write_then_read_is_identical() {
+    let rec = generated(200);
+    rec.validate().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("generated");
+    write_recording(&folder, &rec).unwrap();
+    let back = read_recording(&folder).unwrap();
+    assert_eq!(back.name, "generated");
+    assert_eq!(bits(&back.points), bits(&rec.points), "points differ");
+    assert_eq!(back.frame_starts, rec.frame_starts);
+    assert_eq!(bits(&back.centers), bits(&rec.centers), "centres differ");
+    assert_eq!(back.gait, rec.gait);
+    assert_eq!(back.segments, rec.segments);
+    assert_eq!(back.gait_segments, rec.gait_segments);
+    assert_eq!(back, rec);
+
+    // Every row is padded to the widest frame, like the original files.
+    let text = std::fs::read_to_string(folder.join("laserpoints.csv")).unwrap();
+    let width = 2 * rec.max_points();
+    assert!(width > 0);
+    assert_eq!(text.lines().count(), 200);
+    assert!(
+        text.lines().all(|l| l.split(',').count() == width),
+        "rows not padded to {width} values"
+    );
+}
+
+#[test]
+fn empty_frames_and_no_gait() {
+    let mut rec = Recording::new("empty");
+    for _ in 0..3 {
+        rec.push_frame([[0.0, 0.0], [f32::NAN, f32::NAN]], [0.0; 4]);
+    }
+    assert_eq!(rec.points.len(), 0);
+    let dir = tempfile::tempdir().unwrap();
+    write_fixture(dir.path(), None);
+    write_recording(dir.path(), &rec).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("laserpoints.csv")).unwrap(),
+        "0,0\n0,0\n0,0\n"
+    );
+    assert!(
+        !dir.path().join("gait_states.csv").exists(),
+        "stale gait files must go"
+    );
+    assert!(!dir.path().join("gait_valid.txt").exists());
+    let back = read_recording(dir.path()).unwrap();
+    assert_eq!(
+        (back.frames(), back.gait.clone(), back.segments.len()),
+        (3, None, 0)
+    );
+    assert_eq!(
+        Recording {
+            name: rec.name.clone(),
+            ..back
+        },
+        rec
+    );
+}
+
+#[test]
+fn inconsistent_recordings_are_not_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rec = generated(20);
+    rec.points[0] = [0.0, 0.0];
+    let err = write_recording(dir.path().join("a"), &rec).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("points must be finite and not 0,0 (padding)"),
+        "{err}"
+    );
+    assert!(!dir.path().join("a").exists(), "nothing written");
+
+    Recording::default()
+        .validate()
+        .expect("no frames at all is consistent");
+    let mut rec = generated(20);
+    rec.frame_starts[3] = rec.frame_starts[4] + 1;
+    assert!(rec
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("frame_starts decrease at frame 3"));
+
+    let mut rec = generated(20);
+    rec.centers.pop();
+    let err = write_recording(dir.path().join("a"), &rec).unwrap_err();
+    assert!(
+        err.to_string()
+            .ends_with("cannot write the recording: 19 centre rows for 20 frames"),
+        "{err}"
+    );
+
+    let mut rec = generated(20);
+    rec.gait.as_mut().unwrap()[4] = 9;
+    assert!(matches!(
+        rec.validate(),
+        Err(ErrorKind::GaitCode { code: 9 })
+    ));
+    rec.gait = None;
+    assert!(
+        matches!(rec.validate(), Err(ErrorKind::Inconsistent(_))),
+        "gait segments without codes"
+    );
+    rec.gait_segments.clear();
+    rec.validate().unwrap();
+    rec.segments.push(Segment { start: 15, end: 30 });
+    assert!(matches!(
+        rec.validate(),
+        Err(ErrorKind::RangePastEnd {
+            end: 30,
+            frames: 20,
+            ..
+        })
+    ));
+    rec.segments = vec![Segment { start: 4, end: 8 }, Segment { start: 8, end: 9 }];
+    assert!(matches!(
+        rec.validate(),
+        Err(ErrorKind::RangeOverlap { prev_line: 1, .. })
+    ));
+}
+
+#[test]
+fn headers_crlf_and_trailing_empty_lines() {
+    let plain = tempfile::tempdir().unwrap();
+    write_fixture(plain.path(), None);
+    let want = read_recording(plain.path()).unwrap();
+
+    let fancy = tempfile::tempdir().unwrap();
+    for (name, text) in FILES {
+        let header = match name {
+            "laserpoints.csv" => "x1,y1,x2,y2,x3,y3",
+            "centers.csv" => "x_right,y_right,x_left,y_left",
+            "gait_states.csv" => "gait_state",
+            _ => "start end",
+        };
+        let body = text.replace('\n', "\r\n");
+        std::fs::write(
+            fancy.path().join(name),
+            format!("{header}\r\n{body}\r\n  \r\n\n"),
+        )
+        .unwrap();
+    }
+    let got = read_recording(fancy.path()).unwrap();
+    assert_eq!(
+        Recording {
+            name: want.name.clone(),
+            ..got
+        },
+        want
+    );
+}
+
+#[test]
+fn both_range_syntaxes() {
+    let spaces = tempfile::tempdir().unwrap();
+    write_fixture(spaces.path(), Some(("gait_valid.txt", "0 2\n3\t4\n")));
+    let commas = tempfile::tempdir().unwrap();
+    write_fixture(commas.path(), Some(("gait_valid.txt", "0,2\n3, 4\n")));
+    let want = vec![Segment { start: 0, end: 2 }, Segment { start: 3, end: 4 }];
+    assert_eq!(read_recording(spaces.path()).unwrap().gait_segments, want);
+    assert_eq!(read_recording(commas.path()).unwrap().gait_segments, want);
+}

@@ -1,0 +1,175 @@
+//! The walker frame and how a Hokuyo scan lands in it.
+//!
+//! Walker frame: the laser at the origin (before mounting offset), `y` from the laser towards the
+//! user, `x` lateral and positive towards the user's left, so the right leg has `x < 0`.
+//! A Hokuyo step angle is `θ = (step − AFRT)·2π/ARES`, counter-clockwise seen from above; for a sensor
+//! mounted upright and facing the user a range `d` lands at `x = −d·sin θ`, `y = d·cos θ`.
+
+use scip::Parameters;
+use std::f64::consts::TAU;
+
+/// Whether a stored point means "no point": NaN in either coordinate, or exactly `(0, 0)`
+/// (the zero padding of LTGAD recordings).
+pub fn is_no_point(x: f64, y: f64) -> bool {
+    x.is_nan() || y.is_nan() || (x == 0.0 && y == 0.0)
+}
+
+/// The angular layout and valid range interval of a sensor, from its `PP` parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanGeometry {
+    /// Steps per revolution (`ARES`).
+    pub ares: u32,
+    /// The step pointing straight ahead (`AFRT`).
+    pub afrt: u32,
+    /// First measurable step (`AMIN`).
+    pub amin: u32,
+    /// Last measurable step (`AMAX`).
+    pub amax: u32,
+    /// Smallest valid range in mm (`DMIN`); smaller values are error codes.
+    pub dmin_mm: u32,
+    /// Largest valid range in mm (`DMAX`); larger values are no-returns.
+    pub dmax_mm: u32,
+}
+
+impl From<&Parameters> for ScanGeometry {
+    fn from(p: &Parameters) -> Self {
+        ScanGeometry {
+            ares: p.ares,
+            afrt: p.afrt,
+            amin: p.amin,
+            amax: p.amax,
+            dmin_mm: p.dmin,
+            dmax_mm: p.dmax,
+        }
+    }
+}
+
+impl ScanGeometry {
+    /// The step angle `θ = (step − AFRT)·2π/ARES` in radians (fractional steps allowed).
+    pub fn step_angle(&self, step: f64) -> f64 {
+        (step - f64::from(self.afrt)) * TAU / f64::from(self.ares)
+    }
+
+    /// Whether a reported range is a distance (inside `[DMIN, DMAX]`) rather than an error code.
+    pub fn is_valid_range(&self, range_mm: u32) -> bool {
+        (self.dmin_mm..=self.dmax_mm).contains(&range_mm)
+    }
+
+    /// Appends the points of one scan to `out` in the walker frame, metres. Value `i` of a scan that
+    /// starts at `first_step` with cluster `cluster` (0 means 1) covers steps
+    /// `first_step + i·cluster ..` and is placed at the middle of its cluster. Invalid ranges are dropped.
+    pub fn points_into(
+        &self,
+        mounting: &Mounting,
+        first_step: u32,
+        cluster: u32,
+        ranges_mm: &[u32],
+        out: &mut Vec<[f64; 2]>,
+    ) {
+        let cluster = cluster.max(1);
+        let half = f64::from(cluster - 1) / 2.0;
+        for (i, &range) in ranges_mm.iter().enumerate() {
+            if !self.is_valid_range(range) {
+                continue;
+            }
+            let step = f64::from(first_step) + (i as f64) * f64::from(cluster) + half;
+            out.push(mounting.to_walker(self.step_angle(step), f64::from(range) / 1000.0));
+        }
+    }
+}
+
+/// How the laser is mounted on the walker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mounting {
+    /// Mounted upside down: the scan turns clockwise seen from above, flipping the sign of `x`.
+    pub upside_down: bool,
+    /// Angle (radians, counter-clockwise seen from above) from the walker's `+y` axis to the
+    /// direction of step `AFRT`.
+    pub yaw: f64,
+    /// Position of the laser in the walker frame, metres.
+    pub offset: [f64; 2],
+}
+
+impl Default for Mounting {
+    /// Upright, facing the user, at the origin.
+    fn default() -> Self {
+        Mounting {
+            upside_down: false,
+            yaw: 0.0,
+            offset: [0.0, 0.0],
+        }
+    }
+}
+
+impl Mounting {
+    /// The walker-frame bearing (counter-clockwise from `+y`) of a beam at step angle `theta`.
+    pub fn bearing(&self, theta: f64) -> f64 {
+        let sign = if self.upside_down { -1.0 } else { 1.0 };
+        sign * theta + self.yaw
+    }
+
+    /// The beam at step angle `theta`: its origin and unit direction in the walker frame.
+    pub fn beam(&self, theta: f64) -> ([f64; 2], [f64; 2]) {
+        let phi = self.bearing(theta);
+        (self.offset, [-phi.sin(), phi.cos()])
+    }
+
+    /// The walker-frame point at range `d` metres along the beam at step angle `theta`.
+    pub fn to_walker(&self, theta: f64, d: f64) -> [f64; 2] {
+        let (o, dir) = self.beam(theta);
+        [o[0] + d * dir[0], o[1] + d * dir[1]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scip::Model;
+
+    #[test]
+    fn straight_ahead_and_left_of_the_laser() {
+        let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+        let m = Mounting::default();
+        let ahead = m.to_walker(g.step_angle(384.0), 0.5);
+        assert!(ahead[0].abs() < 1e-12 && (ahead[1] - 0.5).abs() < 1e-12);
+        // A quarter turn counter-clockwise (the laser's left, the user's right) is x < 0.
+        let p = m.to_walker(g.step_angle(384.0 + 256.0), 1.0);
+        assert!((p[0] + 1.0).abs() < 1e-12 && p[1].abs() < 1e-12);
+        let flipped = Mounting {
+            upside_down: true,
+            ..m
+        };
+        let q = flipped.to_walker(g.step_angle(384.0 + 256.0), 1.0);
+        assert!((q[0] - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_ranges_dropped_and_clusters_centred() {
+        let g = ScanGeometry::from(&Model::Urg04lx.parameters());
+        let mut out = Vec::new();
+        g.points_into(
+            &Mounting::default(),
+            383,
+            3,
+            &[1000, 19, 5601, 1000],
+            &mut out,
+        );
+        assert_eq!(out.len(), 2);
+        // Value 0 covers steps 383..=385: centred on 384, straight ahead.
+        assert!(out[0][0].abs() < 1e-12 && (out[0][1] - 1.0).abs() < 1e-12);
+        assert!(out[1][0] < 0.0, "value 3 lies counter-clockwise of ahead");
+        let offset = Mounting {
+            offset: [0.1, -0.2],
+            ..Mounting::default()
+        };
+        let p = offset.to_walker(0.0, 1.0);
+        assert!((p[0] - 0.1).abs() < 1e-12 && (p[1] - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn padding_is_no_point() {
+        assert!(is_no_point(0.0, 0.0));
+        assert!(is_no_point(f64::NAN, 0.3));
+        assert!(!is_no_point(0.0, 0.3));
+    }
+}

@@ -1,0 +1,103 @@
+"""Rasterise + encode labels through the binding vs a straightforward numpy version of the same
+mapping, on batches of real frames (or simulated ones where the real recordings are absent).
+
+Run: scripts/bench-binding (also runs the criterion benchmark of the Rust side).
+One thread, best of several repetitions; prints frames/s and the speed-up.
+"""
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+import ltgad
+
+REAL = Path(__file__).resolve().parents[3] / "shared" / "data" / "ltgad-real"
+
+
+def numpy_batch(points: np.ndarray, centers: np.ndarray, size: int = 112) -> tuple[np.ndarray, np.ndarray]:
+    """The documented raster and label mappings, vectorised in numpy."""
+    x0, x1, y0, y1 = ltgad.DEFAULT_BOX
+    frames = points.shape[0]
+    img = np.zeros((frames, size, size), np.uint8)
+    x = points[..., 0].astype(np.float64)
+    y = points[..., 1].astype(np.float64)
+    row = np.floor((y1 - y) / (y1 - y0) * size)
+    col = np.floor((x - x0) / (x1 - x0) * size)
+    ok = (row >= 0) & (row < size) & (col >= 0) & (col < size) & ~((x == 0) & (y == 0))
+    f, _ = np.nonzero(ok)
+    img[f, row[ok].astype(np.int64), col[ok].astype(np.int64)] = 1
+    grid = np.zeros((frames, 7, 7, 2, 3), np.float32)
+    c = centers.astype(np.float64).reshape(frames, 2, 2)
+    r = (y1 - c[..., 1]) / (y1 - y0) * 7
+    k = (c[..., 0] - x0) / (x1 - x0) * 7
+    ri, ki = np.floor(r).astype(np.int64), np.floor(k).astype(np.int64)
+    fi = np.repeat(np.arange(frames), 2)
+    leg = np.tile([0, 1], frames)
+    grid[fi, ri.ravel(), ki.ravel(), leg, 0] = 1.0
+    grid[fi, ri.ravel(), ki.ravel(), leg, 1] = (r - ri).ravel()
+    grid[fi, ri.ravel(), ki.ravel(), leg, 2] = (k - ki).ravel()
+    return img, grid.reshape(frames, 294)
+
+
+def binding_batch(points: np.ndarray, centers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return ltgad.rasterize(points), ltgad.encode_labels(centers)
+
+
+def frames_for_bench(n: int) -> tuple[np.ndarray, np.ndarray, str]:
+    if REAL.is_dir():
+        pts, cen = [], []
+        for folder in sorted(REAL.iterdir()):
+            if not (folder / "laserpoints.csv").is_file():
+                continue
+            rec = ltgad.read_recording(folder)
+            idx = np.concatenate([np.arange(s, e + 1) for s, e in rec.segments])
+            p = rec.points[idx]
+            pts.append(np.nan_to_num(p[:, :64], nan=0.0) if p.shape[1] >= 64 else np.pad(
+                np.nan_to_num(p, nan=0.0), ((0, 0), (0, 64 - p.shape[1]), (0, 0))))
+            cen.append(rec.centers[idx])
+        p, c = np.concatenate(pts), np.concatenate(cen)
+        source = f"real recordings ({len(p)} frames, 64 point slots each)"
+    else:
+        rec = ltgad.simulate(n, seed=1)
+        p, c = np.nan_to_num(rec.points, nan=0.0), rec.centers
+        source = f"simulated walk ({len(p)} frames, {p.shape[1]} point slots each)"
+    reps = int(np.ceil(n / len(p)))
+    return np.tile(p, (reps, 1, 1))[:n], np.tile(c, (reps, 1))[:n], source
+
+
+def best_rate(fn, *args, repeat: int = 5) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn(*args)
+        best = min(best, time.perf_counter() - t)
+    return args[0].shape[0] / best
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--frames", type=int, default=20_000)
+    args = ap.parse_args()
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    points, centers, source = frames_for_bench(args.frames)
+    img_b, grid_b = binding_batch(points, centers)
+    img_n, grid_n = numpy_batch(points, centers)
+    assert np.array_equal(img_b, img_n), "binding and numpy rasters differ"
+    assert np.abs(grid_b - grid_n).max() < 1e-6, "binding and numpy label grids differ"
+    b = best_rate(binding_batch, points, centers)
+    n = best_rate(numpy_batch, points, centers)
+    print(f"data: {source}")
+    print(f"binding rasterize+encode_labels: {b:,.0f} frames/s")
+    print(f"numpy   rasterize+encode_labels: {n:,.0f} frames/s")
+    print(f"speed-up: {b / n:.1f}x")
+    t = time.perf_counter()
+    rec = ltgad.simulate(5000, seed=2)
+    dt = time.perf_counter() - t
+    print(f"simulator: {len(rec) / dt:,.0f} frames/s (5000 frames, UBG-04LX-F01, through the binding)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,87 @@
+"""Type stubs of the native module ltgad._ltgad."""
+
+from os import PathLike
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+Box = tuple[float, float, float, float]
+FloatArray = npt.NDArray[np.float32] | npt.NDArray[np.float64]
+
+DEFAULT_BOX: Box
+RASTER_SIZE: int
+GRID_CELLS: int
+VALUES_PER_CELL: int
+GRID_VALUES: int
+GAIT_STATES: tuple[str, str, str, str]
+THESIS_SHIFTS: list[tuple[int, int]]
+
+class LtgadError(Exception): ...
+class DatasetError(LtgadError): ...
+class LabelError(LtgadError): ...
+class SimulationError(LtgadError): ...
+
+class Recording:
+    def __init__(
+        self,
+        points: FloatArray,
+        centers: FloatArray,
+        gait: npt.NDArray[np.uint8] | None = None,
+        segments: list[tuple[int, int]] | None = None,
+        gait_segments: list[tuple[int, int]] | None = None,
+        name: str = "",
+    ) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def points(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def point_counts(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def centers(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def gait(self) -> npt.NDArray[np.uint8] | None: ...
+    @property
+    def segments(self) -> list[tuple[int, int]]: ...
+    @property
+    def gait_segments(self) -> list[tuple[int, int]]: ...
+    @property
+    def leg_hits(self) -> npt.NDArray[np.uint16] | None: ...
+    def __len__(self) -> int: ...
+
+def rasterize(points: FloatArray, box: Box | None = None, size: int = 112) -> npt.NDArray[np.uint8]: ...
+def encode_labels(centers: FloatArray, box: Box | None = None) -> npt.NDArray[np.float32]: ...
+def decode_labels(
+    grid: FloatArray, box: Box | None = None
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float32]]: ...
+def centers_to_cells(centers: FloatArray, box: Box | None = None) -> npt.NDArray[np.float64]: ...
+def cells_to_centers(cells: FloatArray, box: Box | None = None) -> npt.NDArray[np.float64]: ...
+def mirror(
+    points: FloatArray, centers: FloatArray, gait: npt.NDArray[np.uint8] | None = None
+) -> tuple[FloatArray, FloatArray, npt.NDArray[np.uint8] | None]: ...
+def shift(
+    points: FloatArray,
+    centers: FloatArray,
+    rows: Any,
+    cols: Any,
+    box: Box | None = None,
+    size: int = 112,
+) -> tuple[FloatArray, FloatArray]: ...
+def shift_keeps_inside(
+    centers: FloatArray,
+    rows: Any,
+    cols: Any,
+    box: Box | None = None,
+    size: int = 112,
+    margin: float = 0.05,
+) -> npt.NDArray[np.bool_]: ...
+def read_recording(path: str | PathLike[str]) -> Recording: ...
+def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
+def simulate(
+    frames: int,
+    seed: int = 0,
+    sensor: str = "UBG-04LX-F01",
+    occlusions: bool = False,
+    **options: float | bool,
+) -> Recording: ...

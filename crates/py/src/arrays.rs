@@ -1,0 +1,112 @@
+//! Array arguments: accepting float32 or float64, checking shapes, box and raster options.
+
+use numpy::{PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::borrow::Cow;
+
+/// A float array of either precision, read as f64.
+#[derive(FromPyObject)]
+pub enum Floats<'py> {
+    /// float64 input.
+    F64(PyReadonlyArrayDyn<'py, f64>),
+    /// float32 input.
+    F32(PyReadonlyArrayDyn<'py, f32>),
+}
+
+impl Floats<'_> {
+    /// The array's shape.
+    pub fn shape(&self) -> Vec<usize> {
+        match self {
+            Floats::F64(a) => a.shape().to_vec(),
+            Floats::F32(a) => a.shape().to_vec(),
+        }
+    }
+
+    /// The values in C order as f64 (borrowed when the input is contiguous float64).
+    pub fn values(&self) -> Cow<'_, [f64]> {
+        match self {
+            Floats::F64(a) => match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            },
+            Floats::F32(a) => Cow::Owned(a.as_array().iter().map(|&v| f64::from(v)).collect()),
+        }
+    }
+}
+
+/// Checks that `shape` is `(F, trailing...)` and returns F.
+pub fn frames_with_trailing(name: &str, shape: &[usize], trailing: &[usize]) -> PyResult<usize> {
+    let ok = shape.len() == trailing.len() + 1 && shape[1..] == *trailing;
+    if !ok {
+        let want: Vec<String> = trailing.iter().map(|t| t.to_string()).collect();
+        return Err(PyValueError::new_err(format!(
+            "{name} must have shape (frames, {}), got {shape:?}",
+            want.join(", ")
+        )));
+    }
+    Ok(shape[0])
+}
+
+/// Checks that `shape` is `(F, P, 2)` and returns (F, P).
+pub fn point_frames(name: &str, shape: &[usize]) -> PyResult<(usize, usize)> {
+    if shape.len() != 3 || shape[2] != 2 {
+        return Err(PyValueError::new_err(format!(
+            "{name} must have shape (frames, points, 2), got {shape:?}"
+        )));
+    }
+    Ok((shape[0], shape[1]))
+}
+
+/// The box argument: `None` for the default, else `(x_min, x_max, y_min, y_max)`.
+pub fn bbox(value: Option<(f64, f64, f64, f64)>) -> PyResult<geom::BoundingBox> {
+    match value {
+        None => Ok(geom::BoundingBox::default()),
+        Some((x0, x1, y0, y1)) => geom::BoundingBox::new(x0, x1, y0, y1).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "box ({x0}, {x1}, {y0}, {y1}) must be finite with x_max > x_min and y_max > y_min"
+            ))
+        }),
+    }
+}
+
+/// A raster from the box and size arguments.
+pub fn raster(bbox_arg: Option<(f64, f64, f64, f64)>, size: usize) -> PyResult<geom::Raster> {
+    if size == 0 || size > 4096 {
+        return Err(PyValueError::new_err(format!(
+            "size must be in 1..=4096, got {size}"
+        )));
+    }
+    Ok(geom::Raster {
+        bbox: bbox(bbox_arg)?,
+        size,
+    })
+}
+
+/// Per-frame integer shifts, checked against the frame count.
+pub fn shifts(name: &str, values: Vec<i32>, frames: usize) -> PyResult<Vec<i32>> {
+    if values.len() != frames {
+        return Err(PyValueError::new_err(format!(
+            "{name} has {} values for {frames} frames",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
+
+/// A new array of `shape` holding `values`, in the precision of `like` (float32 in, float32 out).
+pub fn float_array<'py>(
+    py: Python<'py>,
+    values: Vec<f64>,
+    shape: &[usize],
+    like: &Floats<'_>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use numpy::{PyArray1, PyArrayMethods};
+    Ok(match like {
+        Floats::F64(_) => PyArray1::from_vec(py, values).reshape(shape)?.into_any(),
+        Floats::F32(_) => {
+            let v: Vec<f32> = values.into_iter().map(|x| x as f32).collect();
+            PyArray1::from_vec(py, v).reshape(shape)?.into_any()
+        }
+    })
+}

@@ -1,0 +1,291 @@
+//! Raster, label grid, cell units and augmentation: thin wrappers over `geom`.
+
+use crate::arrays::{float_array, frames_with_trailing, point_frames, raster, shifts, Floats};
+use crate::errors::label_error;
+use geom::{
+    mirror_centres, GaitState, LabelGrid, LegCentres, PixelShift, GRID_VALUES, THESIS_SHIFTS,
+};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+type BoxArg = Option<(f64, f64, f64, f64)>;
+
+fn centres_of(values: &[f64], frame: usize) -> LegCentres {
+    let v = &values[frame * 4..frame * 4 + 4];
+    LegCentres::from_array([v[0], v[1], v[2], v[3]])
+}
+
+fn grid_of(bbox: BoxArg) -> PyResult<LabelGrid> {
+    Ok(LabelGrid {
+        bbox: crate::arrays::bbox(bbox)?,
+        cells: 7,
+    })
+}
+
+/// Binary occupancy rasters `uint8 (F, size, size)` of points `(F, P, 2)`.
+#[pyfunction]
+#[pyo3(signature = (points, r#box=None, size=112))]
+fn rasterize<'py>(
+    py: Python<'py>,
+    points: Floats<'py>,
+    r#box: BoxArg,
+    size: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (frames, per_frame) = point_frames("points", &points.shape())?;
+    let raster = raster(r#box, size)?;
+    let values = points.values();
+    let pixels = raster.pixels();
+    let image = py.detach(|| {
+        let mut out = vec![0u8; frames * pixels];
+        for (f, img) in out.chunks_exact_mut(pixels.max(1)).enumerate().take(frames) {
+            let pts = &values[f * per_frame * 2..(f + 1) * per_frame * 2];
+            raster.rasterize_into(pts.chunks_exact(2).map(|p| (p[0], p[1])), img);
+        }
+        out
+    });
+    Ok(PyArray1::from_vec(py, image)
+        .reshape([frames, size, size])?
+        .into_any())
+}
+
+/// Target grids `float32 (F, 294)` of centres `(F, 4)` = (x_right, y_right, x_left, y_left).
+#[pyfunction]
+#[pyo3(signature = (centers, r#box=None))]
+fn encode_labels<'py>(
+    py: Python<'py>,
+    centers: Floats<'py>,
+    r#box: BoxArg,
+) -> PyResult<Bound<'py, PyAny>> {
+    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    let grid = grid_of(r#box)?;
+    let values = centers.values();
+    let out = py.detach(|| {
+        let mut out = vec![0f32; frames * GRID_VALUES];
+        for (f, row) in out.chunks_exact_mut(GRID_VALUES).enumerate() {
+            grid.encode_into(&centres_of(&values, f), row)
+                .map_err(|e| (f, e))?;
+        }
+        Ok(out)
+    });
+    let out = out.map_err(|(f, e)| label_error(f, e))?;
+    Ok(PyArray1::from_vec(py, out)
+        .reshape([frames, GRID_VALUES])?
+        .into_any())
+}
+
+/// Decodes grids `(F, 294)` or `(F, 7, 7, 6)` to (centres float64 (F, 4), confidences float32 (F, 2)).
+#[pyfunction]
+#[pyo3(signature = (grid, r#box=None))]
+fn decode_labels<'py>(
+    py: Python<'py>,
+    grid: Floats<'py>,
+    r#box: BoxArg,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let shape = grid.shape();
+    let frames = frames_with_trailing("grid", &shape, &[GRID_VALUES])
+        .or_else(|_| frames_with_trailing("grid", &shape, &[7, 7, 6]))?;
+    let label_grid = grid_of(r#box)?;
+    let values = grid.values();
+    let (centres, confidence) = py.detach(|| {
+        let mut centres = Vec::with_capacity(frames * 4);
+        let mut confidence = Vec::with_capacity(frames * 2);
+        let mut row = vec![0f32; GRID_VALUES];
+        for f in 0..frames {
+            for (dst, &src) in row
+                .iter_mut()
+                .zip(&values[f * GRID_VALUES..(f + 1) * GRID_VALUES])
+            {
+                *dst = src as f32;
+            }
+            let d = label_grid.decode(&row);
+            centres.extend(d.centres.to_array());
+            confidence.extend(d.confidence);
+        }
+        (centres, confidence)
+    });
+    let c = PyArray1::from_vec(py, centres).reshape([frames, 4])?;
+    let k = PyArray1::from_vec(py, confidence).reshape([frames, 2])?;
+    PyTuple::new(py, [c.into_any(), k.into_any()])
+}
+
+/// Centres `(F, 4)` in fractional cell units (row_right, col_right, row_left, col_left).
+#[pyfunction]
+#[pyo3(signature = (centers, r#box=None))]
+fn centers_to_cells<'py>(
+    py: Python<'py>,
+    centers: Floats<'py>,
+    r#box: BoxArg,
+) -> PyResult<Bound<'py, PyAny>> {
+    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    let grid = grid_of(r#box)?;
+    let values = centers.values();
+    let out: Vec<f64> = (0..frames)
+        .flat_map(|f| grid.to_cells(&centres_of(&values, f)))
+        .collect();
+    Ok(PyArray1::from_vec(py, out).reshape([frames, 4])?.into_any())
+}
+
+/// Inverse of `centers_to_cells`: metres `(F, 4)` from cell units `(F, 4)`.
+#[pyfunction]
+#[pyo3(signature = (cells, r#box=None))]
+fn cells_to_centers<'py>(
+    py: Python<'py>,
+    cells: Floats<'py>,
+    r#box: BoxArg,
+) -> PyResult<Bound<'py, PyAny>> {
+    let frames = frames_with_trailing("cells", &cells.shape(), &[4])?;
+    let grid = grid_of(r#box)?;
+    let v = cells.values();
+    let out: Vec<f64> = (0..frames)
+        .flat_map(|f| {
+            let c = &v[f * 4..f * 4 + 4];
+            grid.from_cells([c[0], c[1], c[2], c[3]]).to_array()
+        })
+        .collect();
+    Ok(PyArray1::from_vec(py, out).reshape([frames, 4])?.into_any())
+}
+
+fn check_centres_frames(frames: usize, centers: &Floats<'_>) -> PyResult<()> {
+    let n = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    if n != frames {
+        return Err(PyValueError::new_err(format!(
+            "centers has {n} frames, points has {frames}"
+        )));
+    }
+    Ok(())
+}
+
+/// The mirror image (x → −x) of points, centres (legs swap) and gait codes (LDS↔RDS, LS/RW↔RS/LW).
+#[pyfunction]
+#[pyo3(signature = (points, centers, gait=None))]
+fn mirror<'py>(
+    py: Python<'py>,
+    points: Floats<'py>,
+    centers: Floats<'py>,
+    gait: Option<PyReadonlyArray1<'py, u8>>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let shape = points.shape();
+    let (frames, _) = point_frames("points", &shape)?;
+    check_centres_frames(frames, &centers)?;
+    let mut pts: Vec<[f64; 2]> = points
+        .values()
+        .chunks_exact(2)
+        .map(|p| [p[0], p[1]])
+        .collect();
+    geom::mirror_points(&mut pts);
+    let cv = centers.values();
+    let cen: Vec<f64> = (0..frames)
+        .flat_map(|f| mirror_centres(&centres_of(&cv, f)).to_array())
+        .collect();
+    let pts_out = float_array(py, pts.into_iter().flatten().collect(), &shape, &points)?;
+    let cen_out = float_array(py, cen, &[frames, 4], &centers)?;
+    let gait_out = match gait {
+        None => py.None().into_bound(py),
+        Some(g) => {
+            let codes: Vec<u8> = g
+                .as_array()
+                .iter()
+                .map(|&c| GaitState::mirror_code(c))
+                .collect();
+            if codes.len() != frames {
+                return Err(PyValueError::new_err(format!(
+                    "gait has {} frames, points has {frames}",
+                    codes.len()
+                )));
+            }
+            PyArray1::from_vec(py, codes).into_any()
+        }
+    };
+    PyTuple::new(py, [pts_out, cen_out, gait_out])
+}
+
+/// Shifts points `(F, P, 2)` and centres `(F, 4)` by whole pixels per frame (`rows`, `cols` of length F).
+#[pyfunction]
+#[pyo3(signature = (points, centers, rows, cols, r#box=None, size=112))]
+#[allow(clippy::too_many_arguments)]
+fn shift<'py>(
+    py: Python<'py>,
+    points: Floats<'py>,
+    centers: Floats<'py>,
+    rows: Vec<i32>,
+    cols: Vec<i32>,
+    r#box: BoxArg,
+    size: usize,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let shape = points.shape();
+    let (frames, per_frame) = point_frames("points", &shape)?;
+    check_centres_frames(frames, &centers)?;
+    let (rows, cols) = (shifts("rows", rows, frames)?, shifts("cols", cols, frames)?);
+    let raster = raster(r#box, size)?;
+    let mut pts: Vec<[f64; 2]> = points
+        .values()
+        .chunks_exact(2)
+        .map(|p| [p[0], p[1]])
+        .collect();
+    let cv = centers.values();
+    let mut cen = Vec::with_capacity(frames * 4);
+    for f in 0..frames {
+        let s = PixelShift {
+            rows: rows[f],
+            cols: cols[f],
+        };
+        s.apply_points(&raster, &mut pts[f * per_frame..(f + 1) * per_frame]);
+        cen.extend(s.apply_centres(&raster, &centres_of(&cv, f)).to_array());
+    }
+    let pts_out = float_array(py, pts.into_iter().flatten().collect(), &shape, &points)?;
+    let cen_out = float_array(py, cen, &[frames, 4], &centers)?;
+    PyTuple::new(py, [pts_out, cen_out])
+}
+
+/// Whether each frame's shift keeps both centres at least `margin` m inside the box: bool (F,).
+#[pyfunction]
+#[pyo3(signature = (centers, rows, cols, r#box=None, size=112, margin=0.05))]
+fn shift_keeps_inside<'py>(
+    py: Python<'py>,
+    centers: Floats<'py>,
+    rows: Vec<i32>,
+    cols: Vec<i32>,
+    r#box: BoxArg,
+    size: usize,
+    margin: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    let (rows, cols) = (shifts("rows", rows, frames)?, shifts("cols", cols, frames)?);
+    let raster = raster(r#box, size)?;
+    let cv = centers.values();
+    let ok: Vec<bool> = (0..frames)
+        .map(|f| {
+            PixelShift {
+                rows: rows[f],
+                cols: cols[f],
+            }
+            .keeps_inside(&raster, &centres_of(&cv, f), margin)
+        })
+        .collect();
+    Ok(PyArray1::from_vec(py, ok).into_any())
+}
+
+/// Adds the functions and constants to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let b = geom::BoundingBox::default();
+    m.add("DEFAULT_BOX", (b.x_min, b.x_max, b.y_min, b.y_max))?;
+    m.add("RASTER_SIZE", geom::Raster::default().size)?;
+    m.add("GRID_CELLS", LabelGrid::default().cells)?;
+    m.add("VALUES_PER_CELL", geom::VALUES_PER_CELL)?;
+    m.add("GRID_VALUES", GRID_VALUES)?;
+    let names: Vec<&str> = GaitState::ALL.iter().map(|s| s.name()).collect();
+    m.add("GAIT_STATES", PyTuple::new(m.py(), names)?)?;
+    let shifts: Vec<(i32, i32)> = THESIS_SHIFTS.iter().map(|s| (s.rows, s.cols)).collect();
+    m.add("THESIS_SHIFTS", shifts)?;
+    m.add_function(wrap_pyfunction!(rasterize, m)?)?;
+    m.add_function(wrap_pyfunction!(encode_labels, m)?)?;
+    m.add_function(wrap_pyfunction!(decode_labels, m)?)?;
+    m.add_function(wrap_pyfunction!(centers_to_cells, m)?)?;
+    m.add_function(wrap_pyfunction!(cells_to_centers, m)?)?;
+    m.add_function(wrap_pyfunction!(mirror, m)?)?;
+    m.add_function(wrap_pyfunction!(shift, m)?)?;
+    m.add_function(wrap_pyfunction!(shift_keeps_inside, m)?)?;
+    Ok(())
+}

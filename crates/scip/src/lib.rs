@@ -1,0 +1,64 @@
+//! Hokuyo SCIP 2.0: the protocol spoken by URG/UBG/UTM/UST laser scanners.
+//!
+//! Sans-IO protocol layer (bytes in, values out, no I/O):
+//! - [`codec`]: character encodings and line checksums.
+//! - [`params`]: the `PP` parameters and the known sensor models.
+//! - [`command`]: the commands, their parameters and scan encodings.
+//! - [`request`]: request lines, encoded (host side) and parsed (device side).
+//! - [`framer`]: incremental reply framing with bounded memory.
+//! - [`reply`]: statuses and the `VV`, `PP`, `II` replies.
+//! - [`scan`]: scan replies decoded into a reusable [`Scan`].
+//! - [`time`]: host clock, 24-bit time-stamp unwrapping, clock offset estimation.
+//!
+//! I/O layer, over any `Read + Write`:
+//! - [`device`] and [`connect`]: [`Device`], the handshake, commands, scans, streams, time sync.
+//! - [`transport`]: serial ports and TCP, and the [`Endpoint`] users name them by.
+//! - [`supervisor`]: a stream reader that reconnects and reports gaps.
+//! - [`stats`]: counters shared with the consumer.
+//!
+//! ```no_run
+//! use scip::{Endpoint, Event, Supervisor, SupervisorConfig};
+//! use std::time::Duration;
+//!
+//! let endpoint: Endpoint = "tcp://192.168.0.10".parse()?;
+//! let mut reader = Supervisor::new(|| endpoint.open(Duration::from_millis(100)), SupervisorConfig::default());
+//! loop {
+//!     match reader.next_event() {
+//!         Event::Scan(scan) => println!("{} ms: {} ranges", scan.sensor_time_ms, scan.ranges.len()),
+//!         Event::Discontinuity(gap) => eprintln!("gap: {}", gap.error),
+//!         other => eprintln!("{other:?}"),
+//!     }
+//! }
+//! # Ok::<(), std::io::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod codec;
+pub mod command;
+pub mod connect;
+pub mod device;
+mod error;
+pub mod framer;
+mod link;
+pub mod params;
+pub mod reply;
+pub mod request;
+pub mod scan;
+pub mod stats;
+pub mod supervisor;
+pub mod time;
+pub mod transport;
+
+pub use command::{Command, ScanEncoding, ScanRange};
+pub use connect::ConnectOptions;
+pub use device::{Device, Reply, StreamSpec};
+pub use error::Error;
+pub use framer::{Block, FrameError, Framer, FramerStats, Limits};
+pub use params::{Model, Parameters};
+pub use reply::{Info, ReplyError, Status, Version};
+pub use request::{Request, RequestError};
+pub use scan::{Scan, ScanReply};
+pub use stats::{Counter, Counters, Stats};
+pub use supervisor::{Discontinuity, Event, Supervisor, SupervisorConfig};
+pub use time::{TimeSample, TimeSync, Unwrapper};
+pub use transport::{Endpoint, Transport, DEFAULT_TCP_PORT};

@@ -1,0 +1,111 @@
+//! Sensor parameters (the `PP` reply) and the models this project knows.
+
+/// The sensor's parameters as reported by `PP`: range limits, angular layout and rotation speed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Parameters {
+    /// `MODL`: model string.
+    pub model: String,
+    /// `DMIN`: smallest valid range in mm; smaller values are error codes.
+    pub dmin: u32,
+    /// `DMAX`: largest valid range in mm.
+    pub dmax: u32,
+    /// `ARES`: steps per full revolution.
+    pub ares: u32,
+    /// `AMIN`: first measurable step.
+    pub amin: u32,
+    /// `AMAX`: last measurable step.
+    pub amax: u32,
+    /// `AFRT`: the step that points straight ahead.
+    pub afrt: u32,
+    /// `SCAN`: rotation speed in revolutions per minute.
+    pub scan_rpm: u32,
+}
+
+impl Parameters {
+    /// Time between two scans in milliseconds (`60000 / SCAN`).
+    pub fn scan_period_ms(&self) -> f64 {
+        60_000.0 / f64::from(self.scan_rpm.max(1))
+    }
+
+    /// Number of measurable steps (`AMAX - AMIN + 1`).
+    pub fn step_count(&self) -> usize {
+        (self.amax.saturating_sub(self.amin) + 1) as usize
+    }
+}
+
+/// A Hokuyo model this project can simulate and has verified parameters for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// URG-04LX: 240° field, 0.35° steps, 100 ms scans, USB or RS-232.
+    Urg04lx,
+    /// UBG-04LX-F01: the URG layout at 28 ms scans (the thesis's walker).
+    Ubg04lxF01,
+    /// UTM-30LX: 270° field, 0.25° steps, 25 ms scans, USB.
+    Utm30lx,
+    /// UST-10LX: the UTM layout on Ethernet (TCP 10940).
+    Ust10lx,
+}
+
+impl Model {
+    /// Every known model.
+    pub const ALL: [Model; 4] = [
+        Model::Urg04lx,
+        Model::Ubg04lxF01,
+        Model::Utm30lx,
+        Model::Ust10lx,
+    ];
+
+    /// The model's name as printed in `PP` (`MODL`) and accepted on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Urg04lx => "URG-04LX",
+            Model::Ubg04lxF01 => "UBG-04LX-F01",
+            Model::Utm30lx => "UTM-30LX",
+            Model::Ust10lx => "UST-10LX",
+        }
+    }
+
+    /// Looks a model up by name, ignoring ASCII case.
+    pub fn from_name(name: &str) -> Option<Model> {
+        Model::ALL
+            .into_iter()
+            .find(|m| m.name().eq_ignore_ascii_case(name))
+    }
+
+    /// The `PP` values of this model.
+    pub fn parameters(self) -> Parameters {
+        let (dmin, dmax, ares, amin, amax, afrt, scan_rpm) = match self {
+            Model::Urg04lx => (20, 5600, 1024, 44, 725, 384, 600),
+            Model::Ubg04lxF01 => (20, 5600, 1024, 44, 725, 384, 2143),
+            Model::Utm30lx => (23, 60000, 1440, 0, 1080, 540, 2400),
+            Model::Ust10lx => (20, 30000, 1440, 0, 1080, 540, 2400),
+        };
+        Parameters {
+            model: self.name().to_string(),
+            dmin,
+            dmax,
+            ares,
+            amin,
+            amax,
+            afrt,
+            scan_rpm,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_periods_match_the_spec() {
+        for m in Model::ALL {
+            assert_eq!(Model::from_name(&m.name().to_lowercase()), Some(m));
+        }
+        assert_eq!(Model::from_name("UXM"), None);
+        assert!((Model::Ubg04lxF01.parameters().scan_period_ms() - 28.0).abs() < 0.01);
+        assert_eq!(Model::Urg04lx.parameters().scan_period_ms(), 100.0);
+        assert_eq!(Model::Utm30lx.parameters().step_count(), 1081);
+        assert_eq!(Model::Ubg04lxF01.parameters().step_count(), 682);
+    }
+}

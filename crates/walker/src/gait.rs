@@ -1,0 +1,284 @@
+//! Leg trajectories and gait states.
+//!
+//! Which way is forward: the walker rolls ahead of the user and the laser on it faces the user, so
+//! `y` points from the laser backwards along the user's path. Walking means following the walker:
+//! a foot in stance stays on the floor while the walker rolls on, so in the walker frame it drifts
+//! away from the laser (`y` grows); a swinging foot is carried forward past the other, towards the
+//! laser (`y` shrinks). The real LTGAD annotations agree: during LS/RW the right centre's `y`
+//! decreases and the left's increases, during RS/LW the opposite, and in double support both
+//! stand nearly still.
+//!
+//! Each leg's `y` follows the thesis's sine, the two legs in antiphase (π apart). The phase `φ` of
+//! the right leg's sine (cycles, `φ = 0` with the right leg furthest back) defines the state:
+//! double support is centred on the two extremes, where both legs are slowest, and lasts
+//! `stance − 0.5` of the cycle each; the rest of each half-cycle is single support. With the
+//! default 60 % stance that is 10 % LDS, 40 % LS/RW, 10 % RDS, 40 % RS/LW.
+//!
+//! An asymmetric gait stretches one half-cycle: the right leg's forward half lasts `(1 + a)/2`.
+
+use crate::options::GaitOptions;
+use crate::wander::Wander;
+use geom::GaitState;
+use rand::Rng;
+use std::f64::consts::{PI, TAU};
+
+/// The gait state at right-leg phase `phase` (cycles; any real number, taken modulo 1).
+///
+/// `stance_fraction` in `(0.5, 1)` is each leg's stance share; `asymmetry` stretches the right
+/// leg's forward half-cycle to `(1 + asymmetry)/2`.
+pub fn gait_state(phase: f64, stance_fraction: f64, asymmetry: f64) -> GaitState {
+    let half_ds = (stance_fraction - 0.5) / 2.0;
+    let forward = (1.0 + asymmetry) / 2.0;
+    let p = phase.rem_euclid(1.0);
+    if p < half_ds || p >= 1.0 - half_ds {
+        // Right leg furthest back, left leg just landed in front.
+        GaitState::Lds
+    } else if p < forward - half_ds {
+        GaitState::LsRw
+    } else if p < forward + half_ds {
+        // Right leg furthest forward, just landed.
+        GaitState::Rds
+    } else {
+        GaitState::RsLw
+    }
+}
+
+/// The right leg's position along its stride at `phase`, in `[−1, 1]`: +1 furthest back (largest
+/// `y`), −1 furthest forward. A cosine whose falling half lasts `(1 + asymmetry)/2` of the cycle.
+pub fn stride_profile(phase: f64, asymmetry: f64) -> f64 {
+    let forward = (1.0 + asymmetry) / 2.0;
+    let p = phase.rem_euclid(1.0);
+    if p < forward {
+        (PI * p / forward).cos()
+    } else {
+        -(PI * (p - forward) / (1.0 - forward)).cos()
+    }
+}
+
+/// One simulated subject's fixed gait traits, drawn once per walk.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Subject {
+    pub stance: f64,
+    pub asymmetry: f64,
+    pub excursion_asymmetry: f64,
+    pub cadence_spm: f64,
+    pub amplitude: f64,
+    pub separation: f64,
+    pub stagger: f64,
+    pub distance: f64,
+    pub offset: f64,
+    pub sway_amplitude: f64,
+    pub sway_period_s: f64,
+}
+
+/// The gait's state over time: phase and the slow wander of cadence, step length, leg separation
+/// and the user's distance.
+#[derive(Debug, Clone)]
+pub(crate) struct Gait {
+    pub subject: Subject,
+    /// Right-leg phase, cycles (unbounded; taken modulo 1 where needed).
+    phase: f64,
+    cadence: Wander,
+    amplitude: Wander,
+    separation: Wander,
+    distance: Wander,
+    sway_phase: f64,
+}
+
+/// Relative spread of the leg separation's wander.
+const SEPARATION_VARIATION: f64 = 0.05;
+/// Spread of the user's distance wander, metres (the user lags behind and catches up).
+const DISTANCE_WANDER_M: f64 = 0.04;
+
+/// Where the legs are in one frame, body frame rotated into the walker frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Placement {
+    /// Gait centre after keeping the legs inside the allowed region.
+    pub centre: [f64; 2],
+    /// True shin centres, right then left, walker frame.
+    pub legs: [[f64; 2]; 2],
+}
+
+impl Gait {
+    pub fn new(o: &GaitOptions, rng: &mut impl Rng) -> Gait {
+        let subject = Subject {
+            stance: o.stance_fraction,
+            asymmetry: o.asymmetry.draw(rng),
+            excursion_asymmetry: o.excursion_asymmetry.draw(rng),
+            cadence_spm: o.cadence_spm.draw(rng),
+            amplitude: o.step_amplitude.draw(rng),
+            separation: o.leg_separation.draw(rng),
+            stagger: o.stagger.draw(rng),
+            distance: o.user_distance.draw(rng),
+            offset: o.user_offset.draw(rng),
+            sway_amplitude: o.sway_amplitude.draw(rng),
+            sway_period_s: o.sway_period_s.draw(rng),
+        };
+        Gait {
+            subject,
+            phase: rng.random::<f64>(),
+            cadence: Wander::new(o.cadence_variation, 6.0, rng),
+            amplitude: Wander::new(o.step_variation, 5.0, rng),
+            separation: Wander::new(SEPARATION_VARIATION, 8.0, rng),
+            distance: Wander::new(DISTANCE_WANDER_M, 4.0, rng),
+            sway_phase: rng.random_range(0.0..TAU),
+        }
+    }
+
+    /// Largest distance of a shin centre from the gait centre over the walk.
+    pub fn max_extent(&self) -> f64 {
+        let s = &self.subject;
+        let amp = s.amplitude * self.amplitude.max_factor() * (1.0 + s.excursion_asymmetry.abs());
+        let half_sep = s.separation * self.separation.max_factor() / 2.0;
+        half_sep.hypot(amp + s.stagger.abs() / 2.0)
+    }
+
+    /// Advances by `dt` seconds.
+    pub fn advance(&mut self, dt: f64, rng: &mut impl Rng) {
+        self.cadence.advance(dt, rng);
+        self.amplitude.advance(dt, rng);
+        self.separation.advance(dt, rng);
+        self.distance.advance(dt, rng);
+        // Two steps per stride.
+        self.phase += self.cadence_spm() / 120.0 * dt;
+        // The thesis's slightly irregular phase increase of the lateral drift.
+        let jitter = 1.0 + 0.5 * rng.random_range(-1.0..=1.0);
+        self.sway_phase += TAU * dt / self.subject.sway_period_s * jitter;
+    }
+
+    /// Current cadence, steps per minute.
+    pub fn cadence_spm(&self) -> f64 {
+        self.subject.cadence_spm * self.cadence.factor()
+    }
+
+    /// Right-leg phase modulo 1.
+    pub fn phase(&self) -> f64 {
+        self.phase.rem_euclid(1.0)
+    }
+
+    /// The current gait state.
+    pub fn state(&self) -> GaitState {
+        gait_state(self.phase, self.subject.stance, self.subject.asymmetry)
+    }
+
+    /// Current lateral separation and summed excursion of both legs, metres.
+    pub fn separation_and_excursion(&self) -> (f64, f64) {
+        let s = &self.subject;
+        (
+            s.separation * self.separation.factor(),
+            2.0 * s.amplitude * self.amplitude.factor(),
+        )
+    }
+
+    /// Shin centres in the body frame: `u` lateral (towards the left), `v` backwards.
+    fn body_legs(&self) -> [[f64; 2]; 2] {
+        let s = &self.subject;
+        let (sep, excursion) = self.separation_and_excursion();
+        let profile = stride_profile(self.phase, s.asymmetry);
+        let right = excursion / 2.0 * (1.0 + s.excursion_asymmetry);
+        let left = excursion / 2.0 * (1.0 - s.excursion_asymmetry);
+        [
+            [-sep / 2.0, s.stagger / 2.0 + right * profile],
+            [sep / 2.0, -s.stagger / 2.0 - left * profile],
+        ]
+    }
+
+    /// Places the legs for walking direction `heading` (radians, counter-clockwise from the
+    /// walker's axis), shifting the gait centre just enough to keep both shin centres inside
+    /// `region` (`[x_min, x_max, y_min, y_max]`).
+    pub fn place(&self, heading: f64, region: [f64; 4]) -> Placement {
+        let s = &self.subject;
+        let (sin, cos) = heading.sin_cos();
+        let rel = self
+            .body_legs()
+            .map(|[u, v]| [u * cos - v * sin, u * sin + v * cos]);
+        let want = [
+            s.offset + s.sway_amplitude * self.sway_phase.sin(),
+            s.distance + self.distance.offset(),
+        ];
+        let mut centre = [0.0; 2];
+        for axis in 0..2 {
+            let lo = region[2 * axis] - rel[0][axis].min(rel[1][axis]);
+            let hi = region[2 * axis + 1] - rel[0][axis].max(rel[1][axis]);
+            centre[axis] = want[axis].min(hi).max(lo);
+        }
+        let legs = rel.map(|r| [centre[0] + r[0], centre[1] + r[1]]);
+        Placement { centre, legs }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::SeedableRng;
+
+    #[test]
+    fn states_follow_the_thesis_split_in_cycle_order() {
+        let n = 100_000;
+        let mut counts = [0usize; 4];
+        let mut order = Vec::new();
+        for i in 0..n {
+            let s = gait_state(i as f64 / n as f64, 0.6, 0.0);
+            counts[s.index()] += 1;
+            if order.last() != Some(&s) {
+                order.push(s);
+            }
+        }
+        let shares = counts.map(|c| c as f64 / n as f64);
+        for (got, want) in shares.iter().zip([0.1, 0.4, 0.1, 0.4]) {
+            assert!((got - want).abs() < 1e-3, "{shares:?}");
+        }
+        use GaitState::*;
+        assert_eq!(order, vec![Lds, LsRw, Rds, RsLw, Lds]);
+    }
+
+    #[test]
+    fn right_swing_moves_towards_the_laser() {
+        // During LS/RW the right leg's profile (its y) falls, during RS/LW it rises.
+        for a in [0.0, 0.1, -0.1] {
+            for i in 0..999 {
+                let (p0, p1) = (i as f64 / 1000.0, (i + 1) as f64 / 1000.0);
+                let dy = stride_profile(p1, a) - stride_profile(p0, a);
+                match gait_state(p0, 0.7, a) {
+                    GaitState::LsRw => assert!(dy < 0.0, "phase {p0}"),
+                    GaitState::RsLw => assert!(dy > 0.0, "phase {p0}"),
+                    _ => {}
+                }
+            }
+            assert_eq!(stride_profile(0.0, a), 1.0);
+            assert!((stride_profile((1.0 + a) / 2.0, a) + 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn asymmetry_moves_time_between_the_swings() {
+        let n = 100_000;
+        let mut counts = [0usize; 4];
+        for i in 0..n {
+            counts[gait_state(i as f64 / n as f64, 0.65, 0.1).index()] += 1;
+        }
+        let shares = counts.map(|c| c as f64 / n as f64);
+        for (got, want) in shares.iter().zip([0.15, 0.4, 0.15, 0.3]) {
+            assert!((got - want).abs() < 1e-3, "{shares:?}");
+        }
+    }
+
+    #[test]
+    fn placement_keeps_legs_in_the_region_and_right_leg_right() {
+        let mut rng = StdRng::seed_from_u64(3);
+        let mut gait = Gait::new(&GaitOptions::default(), &mut rng);
+        let region = [-0.3, 0.3, 0.35, 0.6];
+        let mut mean_x = [0.0; 2];
+        for _ in 0..5000 {
+            gait.advance(0.028, &mut rng);
+            let p = gait.place(0.3, region);
+            for (leg, m) in p.legs.iter().zip(mean_x.iter_mut()) {
+                assert!(leg[0] >= region[0] - 1e-12 && leg[0] <= region[1] + 1e-12);
+                assert!(leg[1] >= region[2] - 1e-12 && leg[1] <= region[3] + 1e-12);
+                *m += leg[0];
+            }
+        }
+        assert!(mean_x[0] < 0.0 && mean_x[1] > 0.0, "{mean_x:?}");
+    }
+}

@@ -1,0 +1,46 @@
+//! Walker simulator: a user's two legs walking behind a robotic walker, seen by a virtual Hokuyo
+//! of any supported model, as raw scans ([`Walk`]) or as labelled LTGAD recordings ([`simulate`]).
+//!
+//! It follows the thesis's generator (§3.3: antiphase sinusoidal legs turning towards random
+//! directions, an occlusion-heavy option, 2 mm range noise, faulty trails at grazing incidence,
+//! gait states from the right leg's phase) and adds what real scans have: cadence and step length
+//! that vary within a walk, asymmetric gait, elliptical shins and trousers, the walker's own frame,
+//! corridor walls, a bystander, and dropped returns. Beams are cast with [`geom::Mounting::beam`]
+//! and points recovered with [`geom::ScanGeometry::points_into`], the conventions runtime and
+//! training use. Everything is deterministic given [`Options::seed`].
+//!
+//! ```
+//! use walker::{simulate, Options, Walk};
+//! let sim = simulate(&Options { frames: 40, seed: 7, ..Options::default() }).unwrap();
+//! assert_eq!(sim.recording.frames(), 40);
+//! assert!(sim.recording.centers.iter().all(|c| c[0] < c[2] + 0.5));
+//!
+//! let mut walk = Walk::new(&Options::default()).unwrap();
+//! let mut ranges = vec![0u32; walk.beam_count()]; // 682 for the UBG-04LX-F01
+//! let truth = walk.next_scan(&mut ranges).unwrap();
+//! assert_eq!(truth.time_ms, 0.0);
+//! ```
+#![deny(missing_docs)]
+
+mod body;
+pub mod error;
+pub mod gait;
+mod heading;
+mod laser;
+pub mod options;
+pub mod record;
+mod scene;
+mod shape;
+mod span;
+pub mod walk;
+mod wander;
+
+pub use error::WalkerError;
+pub use gait::{gait_state, stride_profile};
+pub use laser::NO_RETURN;
+pub use options::{
+    BodyOptions, ClutterOptions, GaitOptions, HeadingOptions, LaserOptions, Options, Span,
+    TrailOptions,
+};
+pub use record::{simulate, Simulated};
+pub use walk::{Truth, Walk};

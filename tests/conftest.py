@@ -1,0 +1,16 @@
+"""Shared fixtures of the cross-language tests."""
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+REAL_DATA = REPO.parent / "shared" / "data" / "ltgad-real"
+
+
+@pytest.fixture
+def real_recordings() -> list[Path]:
+    """The real LTGAD recordings of this workplace; the test is skipped where they are absent."""
+    if not REAL_DATA.is_dir():
+        pytest.skip(f"real recordings not present at {REAL_DATA}")
+    return sorted(p for p in REAL_DATA.iterdir() if (p / "laserpoints.csv").is_file())

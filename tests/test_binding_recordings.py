@@ -1,0 +1,96 @@
+"""Recordings through the binding: construction, write/read round trip, errors, real data."""
+
+import numpy as np
+import pytest
+
+import ltgad
+
+
+def small_recording() -> ltgad.Recording:
+    pts = np.full((5, 3, 2), np.nan, np.float32)
+    pts[0, :2] = [[-0.1, 0.6], [0.1, 0.62]]
+    pts[2, :3] = [[-0.12, 0.55], [0.0, 0.0], [0.11, 0.5]]
+    cen = np.zeros((5, 4), np.float32)
+    cen[[0, 2]] = [-0.1, 0.65, 0.1, 0.6]
+    gait = np.array([1, 0, 2, 0, 0], np.uint8)
+    return ltgad.Recording(pts, cen, gait, [(0, 2)], [(0, 2)], name="tiny")
+
+
+def test_constructor_strips_padding_and_keeps_labels():
+    rec = small_recording()
+    assert len(rec) == 5 and rec.name == "tiny"
+    assert rec.point_counts.tolist() == [2, 0, 2, 0, 0]
+    assert rec.points.shape == (5, 2, 2)
+    assert np.isnan(rec.points[1]).all()
+    assert rec.gait.tolist() == [1, 0, 2, 0, 0]
+    assert rec.segments == [(0, 2)] and rec.gait_segments == [(0, 2)]
+    assert rec.leg_hits is None
+
+
+def test_write_then_read_gives_the_same_arrays(tmp_path):
+    rec = small_recording()
+    ltgad.write_recording(tmp_path / "tiny", rec)
+    back = ltgad.read_recording(tmp_path / "tiny")
+    np.testing.assert_array_equal(back.points, rec.points)
+    np.testing.assert_array_equal(back.centers, rec.centers)
+    np.testing.assert_array_equal(back.gait, rec.gait)
+    assert back.segments == rec.segments and back.gait_segments == rec.gait_segments
+
+
+def test_malformed_file_names_file_and_line(tmp_path):
+    ltgad.write_recording(tmp_path / "bad", small_recording())
+    lines = (tmp_path / "bad" / "laserpoints.csv").read_text().splitlines()
+    lines[2] = lines[2] + ",0.5"
+    (tmp_path / "bad" / "laserpoints.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(ltgad.DatasetError, match=r"laserpoints\.csv.*line 3"):
+        ltgad.read_recording(tmp_path / "bad")
+    with pytest.raises(ltgad.LtgadError):
+        ltgad.read_recording(tmp_path / "missing")
+
+
+def test_real_recordings_follow_the_conventions(real_recordings):
+    assert len(real_recordings) == 7
+    frames = 0
+    for folder in real_recordings:
+        rec = ltgad.read_recording(folder)
+        idx = np.concatenate([np.arange(s, e + 1) for s, e in rec.segments])
+        c = rec.centers[idx]
+        assert (c[:, 0] < c[:, 2]).all(), f"{folder.name}: right leg left of the left leg"
+        assert np.median(c[:, 0]) < 0 < np.median(c[:, 2])
+        img = ltgad.rasterize(rec.points[idx])
+        # Users stand nearer than the far edge: occupied rows cluster away from row 0.
+        rows = np.nonzero(img.any(axis=2))[1]
+        assert rows.min() > 10, f"{folder.name}: points at the far edge"
+        frames += len(idx)
+        back, _ = ltgad.decode_labels(ltgad.encode_labels(c))
+        assert np.abs(back - c).max() < 1e-6
+    assert frames == 17_822
+
+
+def test_simulate_is_deterministic_and_labelled():
+    a = ltgad.simulate(300, seed=4)
+    b = ltgad.simulate(300, seed=4)
+    c = ltgad.simulate(300, seed=5)
+    np.testing.assert_array_equal(a.points, b.points)
+    np.testing.assert_array_equal(a.centers, b.centers)
+    assert not np.array_equal(a.centers, c.centers)
+    assert a.segments == [(0, 299)] and a.gait_segments == [(0, 299)]
+    assert set(np.unique(a.gait)) <= {1, 2, 3, 4}
+    assert a.leg_hits.shape == (300, 2) and a.leg_hits.dtype == np.uint16
+    encoded = ltgad.encode_labels(a.centers)
+    assert encoded.shape == (300, 294)
+
+
+def test_simulate_options_reach_the_simulator():
+    shares = np.bincount(ltgad.simulate(6000, seed=2, clean=True, stance_fraction=0.7).gait, minlength=5)[1:]
+    np.testing.assert_allclose(shares / shares.sum(), [0.2, 0.3, 0.2, 0.3], atol=0.03)
+    hidden_plain = (ltgad.simulate(3000, seed=3).leg_hits == 0).any(axis=1).mean()
+    hidden_occl = (ltgad.simulate(3000, seed=3, occlusions=True).leg_hits == 0).any(axis=1).mean()
+    assert hidden_occl > 0.05 and hidden_occl > 5 * hidden_plain
+    with pytest.raises(ValueError, match="unknown simulate option"):
+        ltgad.simulate(10, bogus=1)
+    with pytest.raises(ValueError, match="unknown sensor"):
+        ltgad.simulate(10, sensor="XYZ")
+    with pytest.raises(ltgad.SimulationError):
+        ltgad.simulate(10, stance_fraction=2.0)
+    assert ltgad.simulate(5, sensor="UTM-30LX", crop_to_box=False).point_counts.max() > 300

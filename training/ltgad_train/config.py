@@ -1,0 +1,175 @@
+"""Configuration dataclasses with command-line overrides.
+
+Every knob of a run lives here, one commented default per line. A run's full
+configuration is stored inside each checkpoint, so a checkpoint alone is
+enough to rebuild its model, and ``--set section.key=value`` overrides any
+field from the command line (``--set cnn.filters=32 gait.hidden=4``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import typing
+from dataclasses import dataclass, field
+
+
+@dataclass
+class CNNConfig:
+    """Leg detector: occupancy raster -> 294-value grid (thesis Fig. 4.2)."""
+
+    filters: int = 16  # channels of every conv layer (thesis: 32; 16 measured as good and 3x faster)
+    hidden: int = 512  # first linear layer width (thesis text says 500, its code 512)
+    dropout: float = 0.5  # dropout after the first linear layer
+    out_activation: str = "relu"  # activation on the 294 outputs: relu (thesis) | none
+
+
+@dataclass
+class TrackerConfig:
+    """Recurrent tracker: revises the CNN grid frame by frame."""
+
+    cell: str = "lstm"  # lstm (thesis) | gru
+    hidden: int = 294  # hidden size; must be 294 when the output is the hidden state itself
+    layers: int = 1  # stacked recurrent layers (thesis: 1)
+    residual: bool = False  # output = CNN grid + hidden state (starts as the identity) instead of the hidden state
+
+
+@dataclass
+class GaitConfig:
+    """Gait-state classifier over decoded leg centres."""
+
+    cell: str = "lstm"  # lstm | gru
+    hidden: int = 32  # hidden size per layer (thesis: 4)
+    layers: int = 2  # stacked layers (thesis: 5)
+    dropout: float = 0.3  # dropout between layers (thesis: 0.3)
+    head: bool = True  # linear layer hidden -> 4 logits; False = last hidden state is the logits (thesis)
+    bidirectional: bool = False  # offline-only variant (thesis future work); cannot stream
+
+
+@dataclass
+class LossConfig:
+    """Weights of the grid loss (method.md, Losses)."""
+
+    alpha: float = 5.0  # detection-loss weight (thesis: 5)
+    beta: float = 0.1  # association-loss weight for the tracker (0.1 English text, 0.01 Greek summary)
+
+
+@dataclass
+class DataConfig:
+    """Where the frames come from and how they are augmented."""
+
+    real: str = "/work/shared/data/ltgad-real"  # folder of LTGAD recordings ('' = no real data)
+    exclude: str = ""  # comma-separated recording names left out (leave-one-out test fold)
+    val_fraction: float = 0.1  # trailing share of every real segment kept for validation
+    synthetic_frames: int = 24000  # simulated training frames, normal walks
+    occlusion_frames: int = 8000  # simulated training frames, occlusion-heavy walks
+    synthetic_val_frames: int = 2000  # simulated validation frames (half of them occlusion-heavy)
+    synthetic_chunk: int = 2000  # frames per simulate() call (one walk, one segment)
+    synthetic_fraction: float = 0.4  # share of synthetic frames in each training batch
+    stance_min: float = 0.6  # simulated stance fraction range (real patients: about 0.68)
+    stance_max: float = 0.75
+    seed: int = 0  # base seed of the simulator; validation and test sets use disjoint seeds
+    mirror_p: float = 0.5  # probability of mirroring a sample (legs and gait states swap)
+    shift_p: float = 0.75  # probability of a pixel shift (thesis: 6 of 8 copies shifted)
+    max_shift: int = 15  # shifts drawn uniformly from [-max_shift, max_shift] rows and cols
+    shift_margin: float = 0.05  # shifted centres must stay this far (m) inside the box
+
+
+@dataclass
+class StageConfig:
+    """Optimisation of one training stage."""
+
+    lr: float = 1e-3  # Adam learning rate at the start
+    weight_decay: float = 0.0  # Adam weight decay
+    batch: int = 32  # frames (CNN) or sequences (recurrent stages) per step
+    seq_len: int = 1  # frames per training sequence (recurrent stages)
+    budget_minutes: float = 10.0  # wall-clock budget of the stage; training stops when spent
+    max_steps: int = 1_000_000  # step limit (whichever of budget and steps comes first)
+    decay_at: tuple[float, ...] = (0.6, 0.85)  # progress fractions where lr is multiplied by 0.1
+    eval_every: int = 200  # steps between validations (and checkpoints)
+    grad_clip: float = 5.0  # gradient-norm clip (0 = off)
+
+
+def _stage(**kw: typing.Any) -> typing.Any:
+    """A dataclass field defaulting to a fresh `StageConfig(**kw)`."""
+    return field(default_factory=lambda: StageConfig(**kw))
+
+
+@dataclass
+class RunConfig:
+    """A whole staged training run."""
+
+    out: str = "runs/default"  # output folder (checkpoints, logs, reports)
+    seed: int = 0  # torch / numpy seed
+    threads: int = 1  # torch intra-op threads (1 measured faster than 2 while other jobs load the 2 cores)
+    stages: str = "cnn,tracker,gait"  # stages to run, in order
+    init_cnn: str = ""  # checkpoint whose CNN weights start the cnn stage (e.g. a synthetic pretraining)
+    cnn: CNNConfig = field(default_factory=CNNConfig)
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    gait: GaitConfig = field(default_factory=GaitConfig)
+    loss: LossConfig = field(default_factory=LossConfig)
+    data: DataConfig = field(default_factory=DataConfig)
+    train_cnn: StageConfig = _stage(lr=1e-3, batch=64, budget_minutes=12.0, eval_every=300)  # noqa: RUF009
+    train_tracker: StageConfig = _stage(lr=1e-3, batch=16, seq_len=48, budget_minutes=4.0, eval_every=100)  # noqa: RUF009
+    train_gait: StageConfig = _stage(lr=3e-3, batch=16, seq_len=128, budget_minutes=1.5, eval_every=100)  # noqa: RUF009
+    tracker_variants: int = 4  # augmented copies of each real segment whose CNN outputs are cached for the tracker
+    tracker_synthetic_frames: int = 12000  # simulated frames (half occlusion-heavy) cached for the tracker
+    gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model
+
+
+def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:
+    """The configuration as plain JSON-able data."""
+    return json.loads(json.dumps(dataclasses.asdict(cfg)))
+
+
+def from_dict(cls: type, data: dict[str, typing.Any]) -> typing.Any:
+    """Rebuild a (nested) config dataclass from `to_dict` output; unknown keys are an error."""
+    hints = typing.get_type_hints(cls)
+    kwargs = {}
+    names = {f.name for f in dataclasses.fields(cls)}
+    for key, value in data.items():
+        if key not in names:
+            raise ValueError(f"{cls.__name__}: unknown field {key!r}")
+        hint = hints[key]
+        if dataclasses.is_dataclass(hint):
+            kwargs[key] = from_dict(hint, value)
+        elif typing.get_origin(hint) is tuple:
+            kwargs[key] = tuple(value)
+        else:
+            kwargs[key] = value
+    return cls(**kwargs)
+
+
+def _parse_value(hint: typing.Any, text: str) -> typing.Any:
+    if hint is bool:
+        if text.lower() in ("1", "true", "yes", "on"):
+            return True
+        if text.lower() in ("0", "false", "no", "off"):
+            return False
+        raise ValueError(f"expected true/false, got {text!r}")
+    if typing.get_origin(hint) is tuple:
+        return tuple(float(v) for v in text.split(",") if v)
+    return hint(text)
+
+
+def apply_overrides(cfg: typing.Any, overrides: list[str]) -> typing.Any:
+    """Apply ``section.key=value`` (or ``key=value``) overrides in place; returns `cfg`."""
+    for item in overrides:
+        if "=" not in item:
+            raise ValueError(f"override {item!r}: expected key=value, e.g. cnn.filters=32")
+        path, text = item.split("=", 1)
+        *parents, leaf = path.split(".")
+        target = cfg
+        for name in parents:
+            if not hasattr(target, name) or not dataclasses.is_dataclass(getattr(target, name)):
+                raise ValueError(f"override {item!r}: no config section {name!r}")
+            target = getattr(target, name)
+        hints = typing.get_type_hints(type(target))
+        if leaf not in hints or dataclasses.is_dataclass(hints[leaf]):
+            known = ", ".join(sorted(hints))
+            raise ValueError(f"override {item!r}: {type(target).__name__} has no field {leaf!r} (fields: {known})")
+        try:
+            setattr(target, leaf, _parse_value(hints[leaf], text))
+        except ValueError as err:
+            raise ValueError(f"override {item!r}: {err}") from None
+    return cfg

@@ -1,0 +1,350 @@
+"""Frames, segments and augmentation, all through the `ltgad` binding.
+
+Real recordings are read with `ltgad.read_recording`, synthetic ones come
+from `ltgad.simulate`; rasters, label grids, cell coordinates, mirroring and
+pixel shifts are the binding's (one source of truth for every convention).
+This module only slices arrays, samples and batches.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import ltgad
+import numpy as np
+import torch
+
+from .config import DataConfig
+
+BOX = tuple(ltgad.DEFAULT_BOX)
+SIZE = ltgad.RASTER_SIZE
+GAIT_STATES = tuple(ltgad.GAIT_STATES)
+
+
+@dataclass
+class Segment:
+    """A contiguous run of frames (recurrent state resets at its start)."""
+
+    name: str  # "<recording>:<first>-<last>" (inclusive frame numbers)
+    points: np.ndarray  # (T, P, 2) float32 metres, NaN-padded
+    centers: np.ndarray  # (T, 4) float32 (x_right, y_right, x_left, y_left), zeros where unlabelled
+    gait: np.ndarray  # (T,) uint8 file codes 0..4 (0 = unlabelled)
+    labelled: np.ndarray  # (T,) bool: centres are a usable tracking label (inside the box)
+    hidden: np.ndarray | None  # (T, 2) bool: leg hidden from the laser (simulated only)
+    synthetic: bool
+
+    def __len__(self) -> int:
+        return len(self.centers)
+
+    def slice(self, start: int, end: int, suffix: str = "") -> Segment:
+        """Frames [start, end) as a new segment."""
+        first = int(self.name.rsplit(":", 1)[1].split("-")[0]) if ":" in self.name else 0
+        base = self.name.rsplit(":", 1)[0]
+        return Segment(
+            f"{base}{suffix}:{first + start}-{first + end - 1}",
+            self.points[start:end],
+            self.centers[start:end],
+            self.gait[start:end],
+            self.labelled[start:end],
+            None if self.hidden is None else self.hidden[start:end],
+            self.synthetic,
+        )
+
+
+def gait_classes(codes: np.ndarray) -> np.ndarray:
+    """File codes 1..4 -> class indices 0..3; 0 (unlabelled) -> -1."""
+    return codes.astype(np.int64) - 1
+
+
+def inside(centers: np.ndarray, margin: float = 0.0) -> np.ndarray:
+    """(F,) bool: both legs' centres lie in the box (the binding's test, zero shift)."""
+    zeros = np.zeros(len(centers), dtype=np.int64)
+    return np.asarray(ltgad.shift_keeps_inside(centers, zeros, zeros, box=BOX, size=SIZE, margin=margin))
+
+
+def find_recordings(paths: list[str]) -> list[Path]:
+    """Recording folders named by `paths`: a folder with laserpoints.csv, or the recordings inside one."""
+    found: list[Path] = []
+    for p in map(Path, paths):
+        if (p / "laserpoints.csv").is_file():
+            found.append(p)
+        elif p.is_dir():
+            subs = sorted(d for d in p.iterdir() if (d / "laserpoints.csv").is_file())
+            if not subs:
+                raise FileNotFoundError(f"{p}: no LTGAD recording here (no laserpoints.csv in it or its subfolders)")
+            found.extend(subs)
+        else:
+            raise FileNotFoundError(f"{p}: not a folder")
+    return found
+
+
+def _compact(points: np.ndarray) -> np.ndarray:
+    """Drop all-empty point columns (NaN or (0, 0) rows move last, width shrinks to the fullest frame)."""
+    empty = np.isnan(points).any(-1) | (points == 0).all(-1)  # (F, P)
+    order = np.argsort(empty, axis=1, kind="stable")
+    pts = np.take_along_axis(points, order[..., None], axis=1)
+    width = max(1, int((~empty).sum(1).max(initial=0)))
+    pts = pts[:, :width].copy()
+    pts[np.take_along_axis(empty, order, axis=1)[:, :width]] = np.nan
+    return pts.astype(np.float32)
+
+
+def _hidden(rec: ltgad.Recording) -> np.ndarray | None:
+    hits = getattr(rec, "leg_hits", None)
+    return None if hits is None else np.asarray(hits) == 0
+
+
+def recording_segments(
+    rec: ltgad.Recording, which: str, synthetic: bool = False, name: str | None = None
+) -> list[Segment]:
+    """The tracking (`which="tracking"`, valid.txt) or gait (`"gait"`, gait_valid.txt) segments of `rec`."""
+    name = rec.name if name is None else name
+    spans = rec.segments if which == "tracking" else rec.gait_segments
+    points = np.asarray(rec.points)
+    centers = np.asarray(rec.centers, dtype=np.float32)
+    gait = np.zeros(len(rec), np.uint8)
+    if rec.gait is not None:  # labels count only inside gait_valid.txt ranges
+        codes = np.asarray(rec.gait, dtype=np.uint8)
+        for start, end in rec.gait_segments:
+            gait[start : end + 1] = codes[start : end + 1]
+    hidden = _hidden(rec)
+    out = []
+    for start, end in spans:
+        sl = slice(start, end + 1)
+        c = centers[sl]
+        out.append(
+            Segment(
+                f"{name}:{start}-{end}",
+                _compact(points[sl]),
+                c,
+                gait[sl].copy(),
+                inside(c),
+                None if hidden is None else hidden[sl],
+                synthetic,
+            )
+        )
+    return out
+
+
+def split_tail(segments: list[Segment], fraction: float, min_len: int = 50) -> tuple[list[Segment], list[Segment]]:
+    """Split the trailing `fraction` of every segment off as validation (segments shorter than 2*min_len stay whole)."""
+    train, val = [], []
+    for s in segments:
+        n_val = round(len(s) * fraction)
+        if fraction <= 0 or len(s) < 2 * min_len or n_val < min_len:
+            train.append(s)
+            continue
+        train.append(s.slice(0, len(s) - n_val))
+        val.append(s.slice(len(s) - n_val, len(s)))
+    return train, val
+
+
+_SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across leave-one-out folds
+
+
+def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
+    """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
+    key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, which)
+    if key not in _SIMULATED:
+        _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
+    return _SIMULATED[key]
+
+
+def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str) -> list[Segment]:
+    out: list[Segment] = []
+    rng = np.random.default_rng(seed)
+    k = 0
+    while frames > 0:
+        n = min(frames, cfg.synthetic_chunk)
+        stance = float(rng.uniform(cfg.stance_min, cfg.stance_max))
+        rec = ltgad.simulate(n, seed=seed + k, occlusions=occlusions, stance_fraction=stance)
+        name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
+        out.extend(recording_segments(rec, which, synthetic=True, name=name))
+        frames -= n
+        k += 1
+    return out
+
+
+def load_real(cfg: DataConfig, which: str = "tracking") -> dict[str, list[Segment]]:
+    """Segments of every real recording not excluded, by recording name."""
+    if not cfg.real:
+        return {}
+    excluded = {e for e in cfg.exclude.split(",") if e}
+    out = {}
+    for path in find_recordings([cfg.real]):
+        if path.name in excluded:
+            continue
+        rec = ltgad.read_recording(str(path))
+        out[path.name] = recording_segments(rec, which, name=path.name)
+    unknown = excluded - {p.name for p in find_recordings([cfg.real])}
+    if unknown:
+        raise ValueError(f"data.exclude names unknown recordings: {sorted(unknown)}")
+    return out
+
+
+def augment(
+    points: np.ndarray,
+    centers: np.ndarray,
+    gait: np.ndarray,
+    labelled: np.ndarray,
+    mirror: np.ndarray,
+    rows: np.ndarray,
+    cols: np.ndarray,
+    margin: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Mirror the frames flagged in `mirror`, then shift every frame by (rows, cols) pixels.
+
+    A shift that would take a labelled frame's legs within `margin` of the box
+    edge is dropped (that frame stays unshifted). Returns points, centers,
+    gait codes and the (rows, cols) actually applied, as one (F, 2) array.
+    """
+    points, centers, gait = points.copy(), centers.copy(), gait.copy()
+    if mirror.any():
+        p, c, g = ltgad.mirror(points[mirror], centers[mirror], gait[mirror])
+        points[mirror], centers[mirror], gait[mirror] = p, c, g
+    rows, cols = rows.astype(np.int64).copy(), cols.astype(np.int64).copy()
+    ok = np.asarray(ltgad.shift_keeps_inside(centers, rows, cols, box=BOX, size=SIZE, margin=margin))
+    drop = labelled & ~ok
+    rows[drop] = 0
+    cols[drop] = 0
+    shifted_points, shifted_centers = ltgad.shift(points, centers, rows, cols, box=BOX, size=SIZE)
+    centers = np.where(labelled[:, None], shifted_centers, centers).astype(np.float32)
+    return np.asarray(shifted_points, np.float32), centers, gait, np.stack([rows, cols], 1)
+
+
+def random_shifts(n: int, rng: np.random.Generator, cfg: DataConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame pixel shifts: with probability shift_p uniform in [-max_shift, max_shift]^2, else none."""
+    on = rng.random(n) < cfg.shift_p
+    rows = rng.integers(-cfg.max_shift, cfg.max_shift + 1, n) * on
+    cols = rng.integers(-cfg.max_shift, cfg.max_shift + 1, n) * on
+    return rows, cols
+
+
+def targets(centers: np.ndarray, labelled: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Confidence targets (F, 7, 7, 2) and true cells (F, 4); unlabelled frames get a dummy (mask them)."""
+    c = centers.astype(np.float64).copy()
+    dummy = np.array([(BOX[0] + BOX[1]) / 2, (BOX[2] + BOX[3]) / 2] * 2)
+    c[~labelled] = dummy
+    grid = np.asarray(ltgad.encode_labels(c, box=BOX)).reshape(len(c), 7, 7, 2, 3)  # [row, col, leg, k]
+    cells = np.asarray(ltgad.centers_to_cells(c, box=BOX), np.float32)
+    return np.ascontiguousarray(grid[..., 0], np.float32), cells
+
+
+def rasters(points: np.ndarray) -> np.ndarray:
+    """(F, P, 2) points -> (F, 1, 112, 112) float32 occupancy."""
+    return np.asarray(ltgad.rasterize(points, box=BOX, size=SIZE), np.float32)[:, None]
+
+
+@dataclass
+class Batch:
+    """One supervised batch of frames (leading shape (B,) or (B, T))."""
+
+    raster: torch.Tensor  # (..., 1, 112, 112) float32
+    conf: torch.Tensor  # (..., 7, 7, 2)
+    cells: torch.Tensor  # (..., 4) true centres in cell units
+    mask: torch.Tensor  # (...) bool
+
+
+class FramePool:
+    """Labelled frames of many segments, padded to one point width, for i.i.d. CNN batches."""
+
+    def __init__(self, segments: list[Segment]) -> None:
+        segments = [s for s in segments if s.labelled.any()]
+        if not segments:
+            raise ValueError("no labelled frames to train on")
+        width = max(s.points.shape[1] for s in segments)
+        pts, cen = [], []
+        for s in segments:
+            p = np.full((int(s.labelled.sum()), width, 2), np.nan, np.float32)
+            p[:, : s.points.shape[1]] = s.points[s.labelled]
+            pts.append(p)
+            cen.append(s.centers[s.labelled])
+        self.points = np.concatenate(pts)
+        self.centers = np.concatenate(cen)
+
+    def __len__(self) -> int:
+        return len(self.centers)
+
+    def sample(self, n: int, rng: np.random.Generator, cfg: DataConfig) -> tuple[np.ndarray, np.ndarray]:
+        """`n` random frames, augmented (mirror + shift)."""
+        idx = rng.integers(0, len(self), n)
+        rows, cols = random_shifts(n, rng, cfg)
+        ones = np.ones(n, bool)
+        pts, cen, _, _ = augment(
+            self.points[idx],
+            self.centers[idx],
+            np.zeros(n, np.uint8),
+            ones,
+            rng.random(n) < cfg.mirror_p,
+            rows,
+            cols,
+            cfg.shift_margin,
+        )
+        return pts, cen
+
+
+def frame_batch(pools: list[tuple[FramePool, float]], n: int, rng: np.random.Generator, cfg: DataConfig) -> Batch:
+    """A CNN batch of `n` frames drawn from the pools in the given proportions."""
+    weights = np.array([w for _, w in pools], np.float64)
+    counts = rng.multinomial(n, weights / weights.sum())
+    pts, cen = [], []
+    for (pool, _), k in zip(pools, counts, strict=True):
+        if k:
+            p, c = pool.sample(int(k), rng, cfg)
+            pts.append(p)
+            cen.append(c)
+    width = max(p.shape[1] for p in pts)
+    points = np.concatenate([np.pad(p, ((0, 0), (0, width - p.shape[1]), (0, 0)), constant_values=np.nan) for p in pts])
+    centers = np.concatenate(cen)
+    labelled = np.ones(len(centers), bool)
+    conf, cells = targets(centers, labelled)
+    return Batch(
+        torch.from_numpy(rasters(points)), torch.from_numpy(conf), torch.from_numpy(cells), torch.from_numpy(labelled)
+    )
+
+
+def segment_batch(seg: Segment) -> Batch:
+    """A whole segment as a (T,)-shaped batch (for validation and caching)."""
+    conf, cells = targets(seg.centers, seg.labelled)
+    return Batch(
+        torch.from_numpy(rasters(seg.points)),
+        torch.from_numpy(conf),
+        torch.from_numpy(cells),
+        torch.from_numpy(seg.labelled.copy()),
+    )
+
+
+def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg: DataConfig) -> Segment:
+    """Variant 0 = the segment, 1 = its mirror, >= 2 = random mirror + one shift for the whole segment."""
+    n = len(seg)
+    if variant == 0:
+        return seg
+    mirror = variant == 1 or rng.random() < cfg.mirror_p
+    rows = cols = 0
+    if variant >= 2:
+        for _ in range(20):
+            r, c = rng.integers(-cfg.max_shift, cfg.max_shift + 1, 2)
+            ok = ltgad.shift_keeps_inside(
+                seg.centers[seg.labelled],
+                np.full(int(seg.labelled.sum()), r),
+                np.full(int(seg.labelled.sum()), c),
+                box=BOX,
+                size=SIZE,
+                margin=cfg.shift_margin,
+            )
+            if np.all(ok):
+                rows, cols = int(r), int(c)
+                break
+    pts, cen, gait, _ = augment(
+        seg.points,
+        seg.centers,
+        seg.gait,
+        seg.labelled,
+        np.full(n, mirror),
+        np.full(n, rows),
+        np.full(n, cols),
+        cfg.shift_margin,
+    )
+    hidden = None if seg.hidden is None else (seg.hidden[:, ::-1].copy() if mirror else seg.hidden)
+    return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic)

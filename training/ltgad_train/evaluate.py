@@ -1,0 +1,226 @@
+"""Evaluation of a tracker + gait model on recordings.
+
+Two interchangeable runners: `OnnxRunner` runs the exported models through
+onnxruntime (what ships, the default) and `TorchRunner` runs a PyTorch
+checkpoint. Both process one segment at a time from a zero state, in chunks
+whose recurrent state is carried across, exactly like the frame-by-frame
+runtime.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import ltgad
+import numpy as np
+import torch
+
+from . import data as D
+from .metrics import gait_summary, leg_errors, swapped, tracking_summary
+from .model import Bundle, State
+
+CHUNK = 256  # frames per inference call (state carried across calls)
+
+
+class Runner(Protocol):
+    """What the evaluation needs from a model: grids for a segment, gait logits for centres."""
+
+    def track(self, points: np.ndarray) -> np.ndarray:
+        """(T, P, 2) points of one segment -> (T, 294) revised grids."""
+        ...
+
+    def gait(self, centers: np.ndarray) -> np.ndarray:
+        """(T, 4) leg centres of one segment -> (T, 4) gait logits."""
+        ...
+
+
+def raster_chunks(points: np.ndarray, chunk: int = CHUNK):
+    """Yield (chunk, 1, 112, 112) float32 rasters of consecutive frames."""
+    for i in range(0, len(points), chunk):
+        yield D.rasters(points[i : i + chunk])
+
+
+class TorchRunner:
+    """Runs a `Bundle` in eval mode; `cnn_only` skips the recurrent tracker (ablation)."""
+
+    def __init__(self, bundle: Bundle, cnn_only: bool = False) -> None:
+        self.bundle = bundle.eval()
+        self.cnn_only = cnn_only
+
+    @torch.no_grad()
+    def track(self, points: np.ndarray) -> np.ndarray:
+        state: State | None = None
+        out = []
+        for r in raster_chunks(points):
+            grid = self.bundle.cnn(torch.from_numpy(r))  # (n, 294)
+            if not self.cnn_only:
+                y, state = self.bundle.rnn(grid.unsqueeze(0), state)  # (1, n, 294)
+                grid = y.squeeze(0)
+            out.append(grid.numpy())
+        return np.concatenate(out) if out else np.zeros((0, 294), np.float32)
+
+    @torch.no_grad()
+    def gait(self, centers: np.ndarray) -> np.ndarray:
+        x = torch.from_numpy(np.asarray(centers, np.float32)).unsqueeze(0)  # (1, T, 4)
+        logits, _ = self.bundle.gait(x)
+        return logits.squeeze(0).numpy()
+
+
+class OnnxRunner:
+    """Runs the exported `tracker.onnx` / `gait.onnx` described by `model-spec.json` in `model_dir`."""
+
+    def __init__(self, model_dir: Path) -> None:
+        import onnxruntime as ort
+
+        spec_path = Path(model_dir) / "model-spec.json"
+        if not spec_path.is_file():
+            raise FileNotFoundError(f"{spec_path}: no model spec (run `python -m ltgad_train export` first)")
+        self.spec = json.loads(spec_path.read_text())
+        opts = ort.SessionOptions()
+        opts.intra_op_num_threads = 1
+        self.sessions = {}
+        for key in ("tracker", "gait"):
+            path = Path(model_dir) / self.spec[key]["file"]
+            self.sessions[key] = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
+
+    def _stream(self, key: str, inputs: list[np.ndarray]) -> np.ndarray:
+        spec = self.spec[key]
+        sess = self.sessions[key]
+        state = {s["input"]: np.zeros(s["shape"], np.float32) for s in spec["state"]}
+        out = []
+        for x in inputs:
+            feeds = {spec["input"]["name"]: x, **state}
+            names = [spec["output"]["name"]] + [s["output"] for s in spec["state"]]
+            y, *new = sess.run(names, feeds)
+            state = {s["input"]: v for s, v in zip(spec["state"], new, strict=True)}
+            out.append(y)
+        return np.concatenate(out) if out else np.zeros((0, spec["output"]["shape"][-1]), np.float32)
+
+    def track(self, points: np.ndarray) -> np.ndarray:
+        return self._stream("tracker", list(raster_chunks(points)))
+
+    def gait(self, centers: np.ndarray) -> np.ndarray:
+        c = np.asarray(centers, np.float32)
+        return self._stream("gait", [c[i : i + CHUNK] for i in range(0, len(c), CHUNK)])
+
+
+def decode(grids: np.ndarray) -> np.ndarray:
+    """(T, 294) grids -> (T, 4) centres in metres (the binding's decoder)."""
+    if len(grids) == 0:
+        return np.zeros((0, 4))
+    centers, _ = ltgad.decode_labels(np.ascontiguousarray(grids, np.float32), box=D.BOX)
+    return np.asarray(centers)
+
+
+@dataclass
+class SegmentResult:
+    """Per-frame outcome on one tracking segment."""
+
+    segment: D.Segment
+    pred: np.ndarray  # (T, 4) decoded centres
+    gait_pred: np.ndarray  # (T,) predicted class from the predicted centres
+
+
+def run_segments(runner: Runner, segments: list[D.Segment], with_gait: bool = True) -> list[SegmentResult]:
+    """Track every segment from a zero state (and classify gait from the tracked centres)."""
+    out = []
+    for seg in segments:
+        pred = decode(runner.track(seg.points))
+        gait = runner.gait(pred).argmax(-1) if with_gait and len(pred) else np.zeros(len(pred), np.int64)
+        out.append(SegmentResult(seg, pred, gait))
+    return out
+
+
+def tracking_of(results: list[SegmentResult]) -> dict[str, float | int]:
+    """Tracking summary over the labelled frames of `results`."""
+    errs, swaps = [np.zeros((0, 2))], [np.zeros(0, bool)]
+    for r in results:
+        m = r.segment.labelled
+        errs.append(leg_errors(r.pred[m], r.segment.centers[m]))
+        swaps.append(swapped(r.pred[m], r.segment.centers[m]))
+    return tracking_summary(np.concatenate(errs), np.concatenate(swaps))
+
+
+def occluded_of(results: list[SegmentResult]) -> tuple[dict[str, float | int], dict[str, float | int]]:
+    """(all legs on frames where a leg is hidden, the hidden legs only) for simulated segments."""
+    frames_e, frames_s, hidden_e = [np.zeros((0, 2))], [np.zeros(0, bool)], [np.zeros(0)]
+    for r in results:
+        if r.segment.hidden is None:
+            continue
+        h = r.segment.hidden & r.segment.labelled[:, None]  # (T, 2)
+        f = h.any(1)
+        e = leg_errors(r.pred, r.segment.centers)
+        frames_e.append(e[f])
+        frames_s.append(swapped(r.pred[f], r.segment.centers[f]))
+        hidden_e.append(e[h])
+    frames = tracking_summary(np.concatenate(frames_e), np.concatenate(frames_s))
+    hidden = tracking_summary(np.concatenate(hidden_e), np.zeros(0, bool))
+    hidden["frames"] = int(sum(len(e) for e in hidden_e))
+    return frames, hidden
+
+
+def gait_of(results: list[SegmentResult]) -> dict[str, float | int]:
+    """End-to-end gait summary over frames with laser points and a gait label."""
+    pred = [r.gait_pred[r.segment.gait > 0] for r in results]
+    true = [D.gait_classes(r.segment.gait[r.segment.gait > 0]) for r in results]
+    return gait_summary(np.concatenate(pred or [np.zeros(0)]), np.concatenate(true or [np.zeros(0)]))
+
+
+def gait_annotated(runner: Runner, segments: list[D.Segment]) -> tuple[dict[str, float | int], list[np.ndarray]]:
+    """Gait summary from annotated centres over gait segments, plus the per-segment predictions."""
+    preds, true, per = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)], []
+    for seg in segments:
+        p = runner.gait(seg.centers).argmax(-1) if len(seg) else np.zeros(0, np.int64)
+        per.append(p)
+        m = seg.gait > 0
+        preds.append(p[m])
+        true.append(D.gait_classes(seg.gait[m]))
+    return gait_summary(np.concatenate(preds), np.concatenate(true)), per
+
+
+def load_recordings(paths: list[str]) -> list[tuple[str, list[D.Segment], list[D.Segment]]]:
+    """(name, tracking segments, gait segments) of every recording under `paths`."""
+    out = []
+    for path in D.find_recordings(paths):
+        rec = ltgad.read_recording(str(path))
+        tracking = D.recording_segments(rec, "tracking", name=path.name)
+        out.append((path.name, tracking, D.recording_segments(rec, "gait", name=path.name)))
+    return out
+
+
+def evaluate(
+    runner: Runner, recordings: list[tuple[str, list[D.Segment], list[D.Segment]]], per_recording: bool = False
+) -> tuple[dict, dict[str, list[SegmentResult]]]:
+    """Metrics over all recordings (and per recording); also returns the raw results for plots."""
+    all_track, all_gait_segs, raw = [], [], {}
+    report: dict = {}
+    per: dict = {}
+    for name, tracking, gait_segs in recordings:
+        res = run_segments(runner, tracking)
+        raw[name] = res
+        all_track.extend(res)
+        all_gait_segs.extend(gait_segs)
+        if per_recording:
+            per[name] = {
+                "tracking": tracking_of(res),
+                "gait": gait_of(res),
+                "gait_from_annotations": gait_annotated(runner, gait_segs)[0],
+            }
+    report["tracking"] = tracking_of(all_track)
+    report["gait"] = gait_of(all_track)
+    report["gait_from_annotations"] = gait_annotated(runner, all_gait_segs)[0]
+    if any(r.segment.hidden is not None for r in all_track):
+        report["tracking_occluded"], report["tracking_hidden_leg"] = occluded_of(all_track)
+    if per_recording:
+        report["per_recording"] = per
+    return report, raw
+
+
+def synthetic_test_set(frames: int, seed: int, cfg: D.DataConfig) -> list[tuple[str, list[D.Segment], list[D.Segment]]]:
+    """Held-out simulated walks: half normal, half occlusion-heavy (seeds disjoint from training)."""
+    normal = D.simulate(frames - frames // 2, seed, False, cfg)
+    occluded = D.simulate(frames // 2, seed + 10_000, True, cfg)
+    return [("synthetic", normal, normal), ("synthetic-occlusions", occluded, occluded)]

@@ -1,0 +1,103 @@
+"""Leave-one-recording-out: train on all real recordings but one (plus synthetic), test on that one.
+
+Writes ``<out>/<recording>/`` (the fold's run and its ``result.json``),
+``<out>/loo.json`` and ``<out>/loo.md`` (the per-recording table next to the
+thesis's). Folds run one after another (one training at a time on 2 cores);
+``--resume`` skips finished folds and resumes an interrupted one.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import data as D
+from .config import RunConfig
+from .evaluate import TorchRunner, evaluate, load_recordings
+from .model import load_checkpoint
+from .train import run
+
+TRACK_KEYS = ("mean_cm", "median_cm", "p95_cm", "max_cm", "swap_rate")
+GAIT_KEYS = ("accuracy", "precision", "recall", "f1")
+
+
+def _mean(values: list[float]) -> float:
+    v = [x for x in values if x is not None and math.isfinite(x)]
+    return float(np.mean(v)) if v else float("nan")
+
+
+def summarise(results: dict[str, dict]) -> dict:
+    """Mean over folds of every metric (folds without gait labels are left out of the gait means)."""
+    mean: dict[str, dict[str, float]] = {}
+    for section, keys in (("tracking", TRACK_KEYS), ("gait", GAIT_KEYS), ("gait_from_annotations", GAIT_KEYS)):
+        mean[section] = {k: _mean([r[section][k] for r in results.values() if r[section]["frames"]]) for k in keys}
+        mean[section]["frames"] = int(sum(r[section]["frames"] for r in results.values()))
+    return mean
+
+
+def markdown(results: dict[str, dict], mean: dict) -> str:
+    """The per-recording table (cm, %) with the fold mean."""
+    names = list(results)
+
+    def row(label: str, section: str, key: str, scale: float, fmt: str) -> str:
+        cells = []
+        for n in names:
+            r = results[n][section]
+            cells.append(format(r[key] * scale, fmt) if r["frames"] else "-")
+        m = mean[section][key]
+        return f"| {label} | " + " | ".join(cells) + f" | {format(m * scale, fmt) if math.isfinite(m) else '-'} |"
+
+    lines = ["| metric | " + " | ".join(names) + " | mean |", "|---" * (len(names) + 2) + "|"]
+    lines += [
+        row("tracking mean (cm)", "tracking", "mean_cm", 1, ".2f"),
+        row("tracking median (cm)", "tracking", "median_cm", 1, ".2f"),
+        row("tracking p95 (cm)", "tracking", "p95_cm", 1, ".2f"),
+        row("tracking max (cm)", "tracking", "max_cm", 1, ".2f"),
+        row("swap rate (%)", "tracking", "swap_rate", 100, ".2f"),
+        row("gait accuracy (%)", "gait", "accuracy", 100, ".1f"),
+        row("gait precision (%)", "gait", "precision", 100, ".1f"),
+        row("gait recall (%)", "gait", "recall", 100, ".1f"),
+        row("gait F1 (%)", "gait", "f1", 100, ".1f"),
+        row("gait from annotations acc. (%)", "gait_from_annotations", "accuracy", 100, ".1f"),
+        row("gait from annotations F1 (%)", "gait_from_annotations", "f1", 100, ".1f"),
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False) -> dict:
+    """Run (or resume) the folds; returns {"folds": {name: report}, "mean": ..., "minutes": ...}."""
+    out = Path(cfg.out)
+    recordings = D.find_recordings([cfg.data.real])
+    names = folds or [p.name for p in recordings]
+    paths = {p.name: p for p in recordings}
+    unknown = [n for n in names if n not in paths]
+    if unknown:
+        raise ValueError(f"unknown folds {unknown}; recordings: {sorted(paths)}")
+    results: dict[str, dict] = {}
+    t0 = time.monotonic()
+    for name in names:
+        result_path = out / name / "result.json"
+        if resume and result_path.is_file():
+            results[name] = json.loads(result_path.read_text())
+            continue
+        t = time.monotonic()
+        fold = copy.deepcopy(cfg)
+        fold.data.exclude = ",".join(e for e in [cfg.data.exclude, name] if e)
+        fold.out = str(out / name)
+        bundle, _, _ = load_checkpoint(run(fold, resume=resume))
+        report, _ = evaluate(TorchRunner(bundle), load_recordings([str(paths[name])]))
+        report["minutes"] = round((time.monotonic() - t) / 60, 2)
+        result_path.write_text(json.dumps(report, indent=2))
+        results[name] = report
+        print(f"[loo] {name}: {json.dumps(report['tracking'])} gait {json.dumps(report['gait'])}", file=sys.stderr)
+    mean = summarise(results)
+    report = {"folds": results, "mean": mean, "minutes": round((time.monotonic() - t0) / 60, 2)}
+    (out / "loo.json").write_text(json.dumps(report, indent=2))
+    (out / "loo.md").write_text(markdown(results, mean))
+    return report

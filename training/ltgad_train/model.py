@@ -1,0 +1,211 @@
+"""The networks: leg-detector CNN, recurrent tracker, gait classifier.
+
+Recurrent modules take and return their state explicitly,
+``forward(x, state) -> (y, state)``, where a state is a tuple of tensors
+(``(h, c)`` for an LSTM, ``(h,)`` for a GRU) and ``None`` means "start of a
+segment" (zeros). This is the same contract the exported ONNX models expose
+as ``h_in/c_in -> h_out/c_out``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import torch
+from torch import nn
+
+from .config import CNNConfig, GaitConfig, TrackerConfig
+
+GRID_VALUES = 294  # 7 x 7 cells x 2 legs x (confidence, row offset, col offset)
+RASTER = 112  # input raster side
+GAIT_CLASSES = 4  # LDS, LS/RW, RDS, RS/LW
+
+State = tuple[torch.Tensor, ...]
+
+
+def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int = 0) -> list[nn.Module]:
+    return [nn.Conv2d(cin, cout, kernel, stride, padding), nn.BatchNorm2d(cout), nn.ReLU()]
+
+
+class CNN(nn.Module):
+    """Thesis CNN: 7 conv+BN+ReLU layers, two max-pools, two linear layers.
+
+    Input (N, 1, 112, 112) binary raster (float); output (N, 294) grid.
+    """
+
+    def __init__(self, cfg: CNNConfig) -> None:
+        super().__init__()
+        f = cfg.filters
+        self.features = nn.Sequential(
+            *_conv_block(1, f, 7, stride=2),  # (N, f, 53, 53)
+            *_conv_block(f, f, 3, padding=2),  # (N, f, 55, 55)
+            nn.MaxPool2d(2),  # (N, f, 27, 27)
+            *_conv_block(f, f, 3, padding=1),  # (N, f, 27, 27)
+            *_conv_block(f, f, 3),  # (N, f, 25, 25)
+            *_conv_block(f, f, 3),  # (N, f, 23, 23)
+            nn.MaxPool2d(2),  # (N, f, 11, 11)
+            *_conv_block(f, f, 3),  # (N, f, 9, 9)
+            *_conv_block(f, f, 3),  # (N, f, 7, 7)
+        )
+        if cfg.out_activation not in ("relu", "none"):
+            raise ValueError(f"cnn.out_activation must be relu or none, got {cfg.out_activation!r}")
+        self.head = nn.Sequential(
+            nn.Flatten(),  # (N, f * 49)
+            nn.Linear(f * 49, cfg.hidden),
+            nn.Dropout(cfg.dropout),
+            nn.ReLU(),
+            nn.Linear(cfg.hidden, GRID_VALUES),
+            nn.ReLU() if cfg.out_activation == "relu" else nn.Identity(),
+        )
+
+    def forward(self, raster: torch.Tensor) -> torch.Tensor:
+        return self.head(self.features(raster))
+
+    def fold_batchnorm(self) -> CNN:
+        """Fold every eval-mode BatchNorm into the conv before it (in place; for export)."""
+        layers = list(self.features)
+        folded: list[nn.Module] = []
+        i = 0
+        while i < len(layers):
+            layer = layers[i]
+            if isinstance(layer, nn.Conv2d) and i + 1 < len(layers) and isinstance(layers[i + 1], nn.BatchNorm2d):
+                folded.append(nn.utils.fusion.fuse_conv_bn_eval(layer, layers[i + 1]))
+                i += 2
+            else:
+                folded.append(layer)
+                i += 1
+        self.features = nn.Sequential(*folded)
+        return self
+
+
+def _rnn(cell: str, inputs: int, hidden: int, layers: int, dropout: float, bidirectional: bool) -> nn.RNNBase:
+    if cell not in ("lstm", "gru"):
+        raise ValueError(f"recurrent cell must be lstm or gru, got {cell!r}")
+    kind = nn.LSTM if cell == "lstm" else nn.GRU
+    return kind(
+        inputs, hidden, layers, batch_first=True, dropout=dropout if layers > 1 else 0.0, bidirectional=bidirectional
+    )
+
+
+def zero_state(rnn: nn.RNNBase, batch: int) -> State:
+    """The start-of-segment state of `rnn` for `batch` sequences."""
+    shape = (rnn.num_layers * (2 if rnn.bidirectional else 1), batch, rnn.hidden_size)
+    h = torch.zeros(shape, device=rnn.weight_ih_l0.device)
+    return (h, torch.zeros_like(h)) if isinstance(rnn, nn.LSTM) else (h,)
+
+
+def _run(rnn: nn.RNNBase, x: torch.Tensor, state: State | None) -> tuple[torch.Tensor, State]:
+    if state is None:
+        state = zero_state(rnn, x.shape[0])
+    if isinstance(rnn, nn.LSTM):
+        y, (h, c) = rnn(x, (state[0], state[1]))
+        return y, (h, c)
+    y, h = rnn(x, state[0])
+    return y, (h,)
+
+
+class TrackerRNN(nn.Module):
+    """One recurrent layer over the CNN grids; its hidden state is the revised grid.
+
+    Input (B, T, 294) CNN grids; output (B, T, 294) revised grids.
+    """
+
+    def __init__(self, cfg: TrackerConfig) -> None:
+        super().__init__()
+        if cfg.hidden != GRID_VALUES:
+            raise ValueError(f"tracker.hidden must be {GRID_VALUES} (the output is the hidden state)")
+        self.rnn = _rnn(cfg.cell, GRID_VALUES, cfg.hidden, cfg.layers, 0.0, False)
+        self.residual = cfg.residual
+
+    def forward(self, grid: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
+        y, state = _run(self.rnn, grid, state)
+        return (grid + y if self.residual else y), state
+
+
+class Tracker(nn.Module):
+    """CNN + recurrent tracker for one stream: rasters (T, 1, 112, 112) -> grids (T, 294).
+
+    This is the per-stream model that is exported: T is any number of
+    consecutive frames (1 at run time), the state carries across calls.
+    """
+
+    def __init__(self, cnn: CNN, rnn: TrackerRNN) -> None:
+        super().__init__()
+        self.cnn = cnn
+        self.rnn = rnn
+
+    def forward(self, raster: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
+        grid = self.cnn(raster)  # (T, 294)
+        out, state = self.rnn(grid.unsqueeze(0), state)  # (1, T, 294)
+        return out.squeeze(0), state
+
+
+class GaitNet(nn.Module):
+    """Stacked recurrent classifier: leg centres (B, T, 4) metres -> logits (B, T, 4).
+
+    A fixed input normalisation (buffers, set from the training data) is part
+    of the model, so the exported model takes centres in metres.
+    """
+
+    def __init__(self, cfg: GaitConfig) -> None:
+        super().__init__()
+        if not cfg.head and (cfg.hidden != GAIT_CLASSES or cfg.bidirectional):
+            raise ValueError("gait.head=false needs gait.hidden=4 and a unidirectional model (thesis layout)")
+        self.rnn = _rnn(cfg.cell, 4, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
+        width = cfg.hidden * (2 if cfg.bidirectional else 1)
+        self.head = nn.Linear(width, GAIT_CLASSES) if cfg.head else nn.Identity()
+        self.register_buffer("mean", torch.zeros(4))
+        self.register_buffer("std", torch.ones(4))
+
+    def set_normalisation(self, mean: torch.Tensor, std: torch.Tensor) -> None:
+        """Fix the input normalisation (per coordinate mean and std, metres)."""
+        self.mean.copy_(mean)
+        self.std.copy_(std.clamp_min(1e-3))
+
+    def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
+        x = (centers - self.mean) / self.std  # (B, T, 4)
+        y, state = _run(self.rnn, x, state)  # (B, T, hidden * directions)
+        return self.head(y), state
+
+
+def parameter_count(module: nn.Module) -> int:
+    """Number of trainable parameters."""
+    return sum(p.numel() for p in module.parameters())
+
+
+class Bundle(nn.Module):
+    """All three networks of a run, built from its `RunConfig`."""
+
+    def __init__(self, cnn: CNNConfig, tracker: TrackerConfig, gait: GaitConfig) -> None:
+        super().__init__()
+        self.cnn = CNN(cnn)
+        self.rnn = TrackerRNN(tracker)
+        self.gait = GaitNet(gait)
+
+    def tracker(self) -> Tracker:
+        """The CNN and recurrent tracker as one stream model (shares parameters)."""
+        return Tracker(self.cnn, self.rnn)
+
+
+def save_checkpoint(path: Path, bundle: Bundle, config: dict[str, Any], **extra: Any) -> None:
+    """Write a checkpoint that carries its own configuration (atomic rename)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save({"config": config, "model": bundle.state_dict(), **extra}, tmp)
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: Path) -> tuple[Bundle, Any, dict[str, Any]]:
+    """(bundle, RunConfig, raw checkpoint dict) from a checkpoint written by `save_checkpoint`."""
+    from .config import RunConfig, from_dict
+
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"{path}: no such checkpoint")
+    ckpt = torch.load(path, map_location="cpu", weights_only=False)
+    cfg = from_dict(RunConfig, ckpt["config"])
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+    bundle.load_state_dict(ckpt["model"])
+    bundle.eval()
+    return bundle, cfg, ckpt

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Train, export and evaluate the shipped models (models/ in the repository root).
+#
+#   training/scripts/train_shipped.sh [DATA_DIR]      (default /work/shared/data/ltgad-real)
+#
+# Stages: synthetic-only CNN pretraining (runs/pretrain), the staged run on all seven real recordings
+# plus synthetic walks starting from it (runs/final), ONNX export with a parity check, evaluation on the
+# real recordings and on a held-out synthetic set. Logs and checkpoints go to runs/ (git-ignored);
+# rerunning resumes finished or interrupted stages.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+DATA=${1:-/work/shared/data/ltgad-real}
+PY=${PY:-.venv/bin/python}
+RUNS=${RUNS:-runs}
+MODELS=${MODELS:-models}
+
+$PY -m ltgad_train train --resume --out "$RUNS/pretrain" \
+    --set stages=cnn data.real= train_cnn.budget_minutes=6 train_cnn.eval_every=250 data.synthetic_val_frames=1000
+$PY -m ltgad_train train --resume --out "$RUNS/final" \
+    --set data.real="$DATA" init_cnn="$RUNS/pretrain/cnn.pt" train_cnn.budget_minutes=10 train_cnn.lr=5e-4 \
+    train_tracker.budget_minutes=3 train_gait.budget_minutes=1.5 data.synthetic_val_frames=1000
+$PY -m ltgad_train evaluate --torch "$RUNS/final/model.pt" --data "$DATA" --per-recording \
+    --output "$RUNS/final/eval_real.json" > /dev/null
+$PY -m ltgad_train evaluate --torch "$RUNS/final/model.pt" --synthetic 4000 \
+    --output "$RUNS/final/eval_synthetic.json" > /dev/null
+$PY -m ltgad_train export --checkpoint "$RUNS/final/model.pt" --out "$MODELS" --parity-data "$DATA" \
+    --metrics real_training_data="$RUNS/final/eval_real.json" synthetic_held_out="$RUNS/final/eval_synthetic.json"
+$PY -m ltgad_train evaluate --data "$DATA" --models "$MODELS" --json --plots "$RUNS/final/plots"

@@ -1,0 +1,63 @@
+"""Shared fixtures: a tiny configuration, simulated segments, one exported tiny model."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from ltgad_train import data as D
+from ltgad_train.config import RunConfig, to_dict
+from ltgad_train.export import export
+from ltgad_train.model import Bundle
+
+torch.set_num_threads(1)
+
+
+def tiny_config(out: str = "") -> RunConfig:
+    """A configuration small enough for unit tests (4-filter CNN, small gait model)."""
+    cfg = RunConfig(out=out)
+    cfg.cnn.filters = 4
+    cfg.cnn.hidden = 32
+    cfg.gait.hidden = 8
+    cfg.data.real = ""
+    cfg.data.synthetic_chunk = 150
+    return cfg
+
+
+def tiny_bundle(seed: int = 0) -> Bundle:
+    """A tiny bundle with random weights and non-trivial BatchNorm statistics."""
+    torch.manual_seed(seed)
+    cfg = tiny_config()
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+    for m in bundle.modules():
+        if isinstance(m, torch.nn.BatchNorm2d):
+            m.running_mean.uniform_(-0.3, 0.3)
+            m.running_var.uniform_(0.5, 2.0)
+            m.weight.data.uniform_(0.5, 1.5)
+            m.bias.data.uniform_(-0.2, 0.2)
+    bundle.gait.set_normalisation(torch.tensor([0.0, 0.5, 0.0, 0.5]), torch.tensor([0.1, 0.15, 0.1, 0.15]))
+    return bundle.eval()
+
+
+@pytest.fixture(scope="session")
+def segments() -> list[D.Segment]:
+    """Two short simulated walks (one occlusion-heavy)."""
+    cfg = tiny_config().data
+    return D.simulate(150, 11, False, cfg) + D.simulate(150, 12, True, cfg)
+
+
+@pytest.fixture(scope="session")
+def exported(tmp_path_factory: pytest.TempPathFactory) -> tuple[Bundle, Path]:
+    """A tiny random bundle exported to ONNX once per session."""
+    bundle = tiny_bundle()
+    out = tmp_path_factory.mktemp("models")
+    export(bundle, to_dict(tiny_config()), out, {"metrics": {"note": "test"}})
+    return bundle, out
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(0)

@@ -1,0 +1,128 @@
+"""A few training steps on tiny simulated data lower each stage's loss; checkpoints resume."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+from conftest import tiny_config
+
+from ltgad_train import data as D
+from ltgad_train.config import apply_overrides, from_dict, to_dict
+from ltgad_train.losses import class_weights, gait_loss, grid_loss
+from ltgad_train.model import Bundle, load_checkpoint, save_checkpoint
+from ltgad_train.train import Data, cache, fit, sequence_batch
+
+
+def _losses(step, params, n: int = 30, lr: float = 3e-3) -> list[float]:
+    opt = torch.optim.Adam(params, lr=lr)
+    out = []
+    for _ in range(n):
+        loss = step()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        out.append(float(loss))
+    return out
+
+
+def test_cnn_steps_lower_the_loss(segments: list[D.Segment], rng: np.random.Generator) -> None:
+    cfg = tiny_config()
+    cfg.cnn.filters = 8
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).train()
+    batch = D.frame_batch([(D.FramePool(segments), 1.0)], 16, rng, cfg.data)
+    losses = _losses(
+        lambda: grid_loss(bundle.cnn(batch.raster), batch.conf, batch.cells, batch.mask, 5.0)[0],
+        bundle.cnn.parameters(),
+        n=60,
+        lr=1e-2,
+    )
+    assert np.mean(losses[-5:]) < 0.5 * losses[0]
+
+
+def test_tracker_steps_lower_the_loss(segments: list[D.Segment], rng: np.random.Generator) -> None:
+    cfg = tiny_config()
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    cached = cache(bundle, segments, 2, rng, cfg)
+    assert len(cached) == 2 * len(segments)
+    b = sequence_batch([(cached, 1.0)], 4, 24, rng)
+    assert b.feats.shape == (4, 24, 294) and b.conf.shape == (4, 24, 7, 7, 2)
+    losses = _losses(
+        lambda: grid_loss(bundle.rnn(b.feats)[0], b.conf, b.cells, b.mask, 5.0, 0.1)[0],
+        bundle.rnn.parameters(),
+        lr=1e-2,
+    )
+    assert losses[-1] < 0.7 * losses[0]
+
+
+def test_gait_steps_lower_the_loss(segments: list[D.Segment]) -> None:
+    cfg = tiny_config()
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).train()
+    x = torch.from_numpy(np.stack([s.centers[:100] for s in segments]))
+    y = torch.from_numpy(np.stack([D.gait_classes(s.gait[:100]) for s in segments]))
+    w = class_weights(y[y >= 0])
+    losses = _losses(lambda: gait_loss(bundle.gait(x)[0], y, w), bundle.gait.parameters(), n=60, lr=1e-2)
+    assert losses[-1] < 0.8 * losses[0]
+
+
+def test_fit_resumes_from_its_checkpoint(tmp_path: Path, segments: list[D.Segment]) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.train_gait.max_steps, cfg.train_gait.eval_every, cfg.train_gait.budget_minutes = 4, 2, 10.0
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+    x = torch.from_numpy(np.stack([s.centers[:64] for s in segments]))
+    y = torch.from_numpy(np.stack([D.gait_classes(s.gait[:64]) for s in segments]))
+    w = torch.ones(4)
+
+    def step(rng: np.random.Generator):
+        loss = gait_loss(bundle.gait(x)[0], y, w)
+        return loss, {"loss": float(loss.detach())}
+
+    def val():
+        with torch.no_grad():
+            return float(gait_loss(bundle.gait(x)[0], y, w)), {}
+
+    first = fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, tmp_path, resume=False)
+    assert first["steps"] == 4
+    last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
+    assert [h["step"] for h in last["history"]] == [2, 4]
+    cfg.train_gait.max_steps = 8
+    second = fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, tmp_path, resume=True)
+    assert second["steps"] == 8
+    last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
+    assert [h["step"] for h in last["history"]] == [2, 4, 6, 8]
+    assert second["best_val"] <= first["best_val"]
+
+
+def test_checkpoint_carries_its_config(tmp_path: Path) -> None:
+    cfg = tiny_config()
+    apply_overrides(cfg, ["cnn.filters=6", "gait.cell=gru", "train_cnn.decay_at=0.5,0.9"])
+    assert cfg.train_cnn.decay_at == (0.5, 0.9)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    save_checkpoint(tmp_path / "m.pt", bundle, to_dict(cfg))
+    loaded, lcfg, _ = load_checkpoint(tmp_path / "m.pt")
+    assert lcfg == from_dict(type(cfg), to_dict(cfg))
+    assert lcfg.cnn.filters == 6 and isinstance(loaded.gait.rnn, torch.nn.GRU)
+    x = torch.rand(3, 1, 112, 112)
+    torch.testing.assert_close(loaded.cnn(x), bundle.cnn(x))
+
+
+def test_overrides_reject_unknown_fields() -> None:
+    cfg = tiny_config()
+    for bad, msg in (("cnn.filterz=3", "no field"), ("nope.x=1", "no config section"), ("cnn.filters", "key=value")):
+        try:
+            apply_overrides(cfg, [bad])
+        except ValueError as err:
+            assert msg in str(err)
+        else:
+            raise AssertionError(f"{bad} accepted")
+
+
+def test_data_split_keeps_segments_apart(segments: list[D.Segment]) -> None:
+    train, val = D.split_tail(segments, 0.2, min_len=10)
+    assert [len(s) for s in train] == [120, 120] and [len(s) for s in val] == [30, 30]
+    assert val[0].name.endswith(":120-149")
+    assert isinstance(Data(train, val, [], []), Data)
