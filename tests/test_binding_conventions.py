@@ -1,9 +1,8 @@
 """The binding's raster, label grid, cell units and augmentations (ltgad-geom through pyo3)."""
 
+import ltgad
 import numpy as np
 import pytest
-
-import ltgad
 
 
 def numpy_raster(points: np.ndarray, size: int = 112) -> np.ndarray:
@@ -125,3 +124,13 @@ def test_shift_moves_the_raster_by_whole_pixels():
     np.testing.assert_allclose(cells[:, 1], np.array(cols) / 16, atol=1e-9)
     keep = ltgad.shift_keeps_inside(np.array([[-0.1, 0.3, 0.1, 0.3]] * 2), [10, -10], [0, 0])
     assert keep.tolist() == [False, True]
+
+
+def test_rasterize_into_a_reused_buffer():
+    pts = np.array([[[0.0, 1.0]], [[-0.5, 1.2]]])
+    out = np.full((2, 112, 112), 9, np.uint8)
+    back = ltgad.rasterize(pts, out=out)
+    assert back is out
+    assert out.sum() == 2 and out[0, 22, 56] == 1 and out[1, 0, 0] == 1
+    with pytest.raises(ValueError, match="out has shape"):
+        ltgad.rasterize(pts, out=np.zeros((1, 112, 112), np.uint8))

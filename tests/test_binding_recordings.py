@@ -1,9 +1,8 @@
 """Recordings through the binding: construction, write/read round trip, errors, real data."""
 
+import ltgad
 import numpy as np
 import pytest
-
-import ltgad
 
 
 def small_recording() -> ltgad.Recording:

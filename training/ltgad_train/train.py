@@ -419,12 +419,17 @@ def run(cfg: RunConfig, resume: bool = False) -> Path:
     t0 = time.monotonic()
     bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
     data = prepare(cfg)
-    summaries = {"prepare_s": round(time.monotonic() - t0, 1)}
-    print(
-        f"data: {sum(map(len, data.real_train))} real train / {sum(map(len, data.real_val))} real val / "
-        f"{sum(map(len, data.syn_train))} synthetic train / {sum(map(len, data.syn_val))} synthetic val frames",
-        file=sys.stderr,
-    )
+    summaries: dict = {
+        "prepare_s": round(time.monotonic() - t0, 1),
+        "frames": {
+            "real_train": sum(map(len, data.real_train)),
+            "real_val": sum(map(len, data.real_val)),
+            "synthetic_train": sum(map(len, data.syn_train)),
+            "synthetic_val": sum(map(len, data.syn_val)),
+        },
+        "threads": cfg.threads,
+    }
+    print(f"data (frames): {json.dumps(summaries['frames'])}", file=sys.stderr)
     for name in stages:
         done = out / f"{name}.pt"
         if resume and done.is_file():

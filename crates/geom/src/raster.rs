@@ -46,12 +46,18 @@ impl Raster {
     }
 
     /// Clears `out` (length [`Raster::pixels`]) and marks the pixel of every point.
+    pub fn rasterize_into<I: IntoIterator<Item = (f64, f64)>>(&self, points: I, out: &mut [u8]) {
+        out.fill(0);
+        self.mark_into(points, out);
+    }
+
+    /// Marks the pixel of every point in `out` without clearing it first (for buffers known to
+    /// be zero, such as a freshly allocated batch).
     ///
     /// # Panics
     /// If `out` has the wrong length (a programming error, not an input error).
-    pub fn rasterize_into<I: IntoIterator<Item = (f64, f64)>>(&self, points: I, out: &mut [u8]) {
+    pub fn mark_into<I: IntoIterator<Item = (f64, f64)>>(&self, points: I, out: &mut [u8]) {
         assert_eq!(out.len(), self.pixels(), "raster buffer length");
-        out.fill(0);
         for (x, y) in points {
             if let Some((r, c)) = self.cell(x, y) {
                 out[r * self.size + c] = 1;

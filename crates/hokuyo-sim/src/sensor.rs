@@ -73,7 +73,8 @@ struct Stream {
 ///
 /// Sans-IO: [`SimSensor::receive`] takes request bytes and appends replies, [`SimSensor::poll`]
 /// appends the scans that became due; both take `now`, the time since boot, so tests can drive
-/// the sensor with any clock. [`crate::serve`] runs it over real transports in real time.
+/// the sensor with any clock. [`crate::serve_connection`], [`crate::TcpServer`] and
+/// [`crate::PtyServer`] run it over real transports in real time.
 pub struct SimSensor {
     profile: Profile,
     serial: String,
@@ -268,7 +269,9 @@ impl SimSensor {
 
     fn scan_due(&self, now: Duration) -> bool {
         let rpm = self.profile.parameters.scan_rpm;
-        self.stream.as_ref().is_some_and(|s| scan_time(s.next_scan, rpm) <= now)
+        self.stream
+            .as_ref()
+            .is_some_and(|s| scan_time(s.next_scan, rpm) <= now)
     }
 
     /// Triggers drops and stalls once enough scans were sent; true if one fired.

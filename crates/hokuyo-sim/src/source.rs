@@ -46,7 +46,9 @@ where
 /// A plausible intensity for a matte surface at `range_mm`: 2,000,000 / range, clamped to
 /// 100..=10,000 (1 m gives 2000), and 0 where there is no return.
 pub fn intensity_for_range(range_mm: u32) -> u32 {
-    2_000_000u32.checked_div(range_mm).map_or(0, |i| i.clamp(100, 10_000))
+    2_000_000u32
+        .checked_div(range_mm)
+        .map_or(0, |i| i.clamp(100, 10_000))
 }
 
 /// A rectangular room with one round pillar, in the walker frame of [`geom`] (laser at the origin,

@@ -31,7 +31,11 @@ impl RangeSource for Fixed {
 /// A UTM-class simulator showing `values` from step `first` on, whose timer reads `stamp` when
 /// scan number `scan` completes (25 ms per scan).
 fn utm(first: usize, values: &[(u32, u32)], stamp: &[u8], scan: u32) -> SimSensor {
-    let values = values.iter().enumerate().map(|(i, &(r, n))| (first + i, r, n)).collect();
+    let values = values
+        .iter()
+        .enumerate()
+        .map(|(i, &(r, n))| (first + i, r, n))
+        .collect();
     let config = SimConfig {
         timer_start_ms: decode(stamp).unwrap() - 25 * scan,
         ..SimConfig::for_model(Model::Utm30lx)
@@ -46,7 +50,11 @@ fn gd_capture() {
     let mut out = Vec::new();
     sensor.receive(Duration::ZERO, b"BM\n", &mut out);
     out.clear();
-    sensor.receive(Duration::from_millis(60), b"GD0000001000;GD00000999\n", &mut out);
+    sensor.receive(
+        Duration::from_millis(60),
+        b"GD0000001000;GD00000999\n",
+        &mut out,
+    );
     let want = b"GD0000001000;GD00000999\n00P\nG]\\VF\n06306J06_07407607106i06i06i075070n\n\n";
     assert_eq!(String::from_utf8_lossy(&out), String::from_utf8_lossy(want));
 }

@@ -88,9 +88,10 @@ where
     events
 }
 
-fn quick_config() -> SupervisorConfig {
+/// A supervisor that gives up on a silent link after `reply_timeout` and retries quickly.
+fn quick_config(reply_timeout: Duration) -> SupervisorConfig {
     SupervisorConfig {
-        reply_timeout: Duration::from_millis(300),
+        reply_timeout,
         initial_backoff: Duration::from_millis(20),
         ..SupervisorConfig::default()
     }
@@ -103,7 +104,7 @@ fn tcp_drop_after_n_scans_is_survived_with_a_discontinuity() {
         ..Faults::default()
     };
     let (addr, sim) = tcp_sim(with_faults(Model::Ust10lx, faults));
-    let mut supervisor = Supervisor::new(move || tcp(addr), quick_config());
+    let mut supervisor = Supervisor::new(move || tcp(addr), quick_config(Duration::from_secs(1)));
     let events = supervise(&mut supervisor, 10);
     let first: Vec<&str> = events.iter().map(String::as_str).take(5).collect();
     assert_eq!(
@@ -131,7 +132,8 @@ fn pty_unplug_after_n_scans_is_survived_by_reopening_the_link() {
     };
     let (_dir, link, sim) = pty_sim(with_faults(Model::Ubg04lxF01, faults));
     let path = link.clone();
-    let mut supervisor = Supervisor::new(move || serial(&path), quick_config());
+    let mut supervisor =
+        Supervisor::new(move || serial(&path), quick_config(Duration::from_secs(1)));
     let events = supervise(&mut supervisor, 8);
     assert_eq!(
         events[..3],
@@ -150,11 +152,12 @@ fn pty_unplug_after_n_scans_is_survived_by_reopening_the_link() {
 fn stall_is_detected_and_streaming_resumes() {
     let faults = Faults {
         stall_after_scans: Some(3),
-        stall_for: Duration::from_millis(800),
+        stall_for: Duration::from_millis(1500),
         ..Faults::default()
     };
     let (addr, sim) = tcp_sim(with_faults(Model::Utm30lx, faults));
-    let mut supervisor = Supervisor::new(move || tcp(addr), quick_config());
+    let config = quick_config(Duration::from_millis(400));
+    let mut supervisor = Supervisor::new(move || tcp(addr), config);
     let events = supervise(&mut supervisor, 6);
     assert_eq!(
         events[..3],

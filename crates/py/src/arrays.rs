@@ -23,6 +23,20 @@ impl Floats<'_> {
         }
     }
 
+    /// The values in C order in their own precision, borrowed when the input is contiguous.
+    pub fn slice(&self) -> FloatSlice<'_> {
+        match self {
+            Floats::F64(a) => FloatSlice::F64(match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            }),
+            Floats::F32(a) => FloatSlice::F32(match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            }),
+        }
+    }
+
     /// The values in C order as f64 (borrowed when the input is contiguous float64).
     pub fn values(&self) -> Cow<'_, [f64]> {
         match self {
@@ -33,6 +47,14 @@ impl Floats<'_> {
             Floats::F32(a) => Cow::Owned(a.as_array().iter().map(|&v| f64::from(v)).collect()),
         }
     }
+}
+
+/// Float values in C order, in the precision they came in.
+pub enum FloatSlice<'a> {
+    /// float64 values.
+    F64(Cow<'a, [f64]>),
+    /// float32 values.
+    F32(Cow<'a, [f32]>),
 }
 
 /// Checks that `shape` is `(F, trailing...)` and returns F.

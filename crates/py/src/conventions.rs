@@ -1,11 +1,13 @@
 //! Raster, label grid, cell units and augmentation: thin wrappers over `geom`.
 
-use crate::arrays::{float_array, frames_with_trailing, point_frames, raster, shifts, Floats};
+use crate::arrays::{
+    float_array, frames_with_trailing, point_frames, raster, shifts, FloatSlice, Floats,
+};
 use crate::errors::label_error;
 use geom::{
     mirror_centres, GaitState, LabelGrid, LegCentres, PixelShift, GRID_VALUES, THESIS_SHIFTS,
 };
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -24,26 +26,59 @@ fn grid_of(bbox: BoxArg) -> PyResult<LabelGrid> {
     })
 }
 
+/// Marks the rasters of frames of `per_frame` points each into a zeroed batch buffer.
+fn rasterize_frames<T: Copy + Into<f64>>(
+    raster: &geom::Raster,
+    values: &[T],
+    per_frame: usize,
+    out: &mut [u8],
+) {
+    for (f, img) in out.chunks_exact_mut(raster.pixels()).enumerate() {
+        let pts = &values[f * per_frame * 2..(f + 1) * per_frame * 2];
+        raster.mark_into(pts.chunks_exact(2).map(|p| (p[0].into(), p[1].into())), img);
+    }
+}
+
 /// Binary occupancy rasters `uint8 (F, size, size)` of points `(F, P, 2)`.
+/// With `out` (a C-contiguous uint8 array of that shape) the images are written there and `out`
+/// is returned, so a training loop can reuse one buffer.
 #[pyfunction]
-#[pyo3(signature = (points, r#box=None, size=112))]
+#[pyo3(signature = (points, r#box=None, size=112, out=None))]
 fn rasterize<'py>(
     py: Python<'py>,
     points: Floats<'py>,
     r#box: BoxArg,
     size: usize,
+    out: Option<Bound<'py, PyArray3<u8>>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (frames, per_frame) = point_frames("points", &points.shape())?;
     let raster = raster(r#box, size)?;
-    let values = points.values();
-    let pixels = raster.pixels();
-    let image = py.detach(|| {
-        let mut out = vec![0u8; frames * pixels];
-        for (f, img) in out.chunks_exact_mut(pixels.max(1)).enumerate().take(frames) {
-            let pts = &values[f * per_frame * 2..(f + 1) * per_frame * 2];
-            raster.rasterize_into(pts.chunks_exact(2).map(|p| (p[0], p[1])), img);
+    let values = points.slice();
+    if let Some(out) = out {
+        if out.shape() != [frames, size, size] {
+            return Err(PyValueError::new_err(format!(
+                "out has shape {:?}, expected ({frames}, {size}, {size})",
+                out.shape()
+            )));
         }
-        out
+        let mut view = out.try_readwrite()?;
+        let buf = view
+            .as_slice_mut()
+            .map_err(|_| PyValueError::new_err("out must be C-contiguous"))?;
+        py.detach(|| {
+            buf.fill(0);
+            match &values {
+                FloatSlice::F64(v) => rasterize_frames(&raster, v, per_frame, buf),
+                FloatSlice::F32(v) => rasterize_frames(&raster, v, per_frame, buf),
+            }
+        });
+        drop(view);
+        return Ok(out.into_any());
+    }
+    let mut image = vec![0u8; frames * raster.pixels()];
+    py.detach(|| match &values {
+        FloatSlice::F64(v) => rasterize_frames(&raster, v, per_frame, &mut image),
+        FloatSlice::F32(v) => rasterize_frames(&raster, v, per_frame, &mut image),
     });
     Ok(PyArray1::from_vec(py, image)
         .reshape([frames, size, size])?

@@ -145,9 +145,9 @@ impl Walk {
         self.period_ms
     }
 
-    /// When [`Walk::next_scan`] will take its scan: one period after the previous one, 0 first.
+    /// When [`Walk::next_scan`] will take its scan: one period after the previous scan, 0 first.
     pub fn next_time_ms(&self) -> f64 {
-        self.index as f64 * self.period_ms
+        self.last_ms.map_or(0.0, |last| last + self.period_ms)
     }
 
     /// The next scan at the model's own rate; see [`Walk::scan_at`].

@@ -314,3 +314,40 @@ fn trails_and_clutter_put_points_away_from_the_legs() {
     assert!(s1 > 0.01, "trails: {s1}");
     assert!(s2 > 0.02, "frame posts: {s2}");
 }
+
+#[test]
+fn any_mounting_puts_the_points_on_the_legs() {
+    let mounting = geom::Mounting {
+        upside_down: true,
+        yaw: 0.1,
+        offset: [0.02, -0.05],
+    };
+    let mut o = Options {
+        frames: 500,
+        seed: 17,
+        mounting,
+        ..Options::clean()
+    };
+    o.laser.sigma = 0.0;
+    let sim = simulate(&o).unwrap();
+    let mut n = 0;
+    for f in 0..sim.recording.frames() {
+        let t = sim.true_centres[f];
+        for p in sim.recording.frame_points(f) {
+            let d = |x: f32, y: f32| (p[0] - x).hypot(p[1] - y);
+            let off_surface = (d(t[0], t[1]).min(d(t[2], t[3])) - 0.055).abs();
+            // Ranges are whole millimetres.
+            assert!(
+                off_surface < 0.0015,
+                "frame {f}: {p:?} is {off_surface} m off"
+            );
+            n += 1;
+        }
+    }
+    assert!(n > 500 * 40, "{n} points");
+    // Labels point towards the laser at its mounted position.
+    for (c, t) in sim.recording.centers.iter().zip(&sim.true_centres) {
+        let to_laser = |x: f32, y: f32| (x - 0.02).hypot(y + 0.05);
+        assert!((to_laser(t[0], t[1]) - to_laser(c[0], c[1]) - 0.06).abs() < 1e-4);
+    }
+}
