@@ -20,7 +20,11 @@ fn scan_blocks(c: &mut Criterion) {
         sensor.receive(Duration::ZERO, request, &mut out);
         let period = Duration::from_secs_f64(model.parameters().scan_period_ms() / 1000.0);
         let mut now = Duration::ZERO;
-        let name = format!("{} {}", model.name(), String::from_utf8_lossy(&request[..2]));
+        let name = format!(
+            "{} {}",
+            model.name(),
+            String::from_utf8_lossy(&request[..2])
+        );
         c.bench_function(&name, |b| {
             b.iter(|| {
                 now += period;

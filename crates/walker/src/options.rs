@@ -237,10 +237,10 @@ pub struct Options {
     /// Walking direction.
     pub heading: HeadingOptions,
     /// Distance from the shin's true centre towards the sensor at which the label is placed,
-    /// metres. Default 0.06, the thesis authors' choice (made with 8-10 cm radii). The real LTGAD
-    /// annotations sit a median 1-3 cm from the nearest laser point, 3-5 cm behind the leg's
-    /// nearest point along `y`; with the default 4-5.5 cm radii (plus trousers) the default puts
-    /// labels on the shin's front surface, and about 0.025 reproduces the real annotations.
+    /// metres. Default 0.025, which reproduces the real LTGAD annotations (a median 1-3 cm from the
+    /// nearest laser point, 3-5 cm behind the leg's nearest point along `y`) with the default
+    /// 4-5.5 cm radii. The thesis authors used 0.06 with 8-10 cm radii; with these shins that
+    /// would put labels on the front surface.
     pub centre_offset: f64,
     /// Keep only points inside [`Options::bbox`] in recordings, as the real recordings do.
     /// Default true.
@@ -261,7 +261,7 @@ impl Default for Options {
             laser: LaserOptions::default(),
             clutter: ClutterOptions::default(),
             heading: HeadingOptions::default(),
-            centre_offset: 0.06,
+            centre_offset: 0.025,
             crop_to_box: true,
         }
     }

@@ -277,7 +277,7 @@ mod tests {
             assert!((t.time_ms - 100.0 * i as f64).abs() < 1e-9);
             for (c, l) in t.centres.legs().iter().zip(t.labels.legs()) {
                 let (dc, dl) = (c[0].hypot(c[1]), l[0].hypot(l[1]));
-                assert!((dc - dl - 0.06).abs() < 1e-9);
+                assert!((dc - dl - options.centre_offset).abs() < 1e-9);
             }
         }
     }

@@ -348,6 +348,7 @@ fn any_mounting_puts_the_points_on_the_legs() {
     // Labels point towards the laser at its mounted position.
     for (c, t) in sim.recording.centers.iter().zip(&sim.true_centres) {
         let to_laser = |x: f32, y: f32| (x - 0.02).hypot(y + 0.05);
-        assert!((to_laser(t[0], t[1]) - to_laser(c[0], c[1]) - 0.06).abs() < 1e-4);
+        let offset = o.centre_offset as f32;
+        assert!((to_laser(t[0], t[1]) - to_laser(c[0], c[1]) - offset).abs() < 1e-4);
     }
 }

@@ -33,9 +33,9 @@ pub struct Args {
     #[arg(long, default_value_t = 0.6)]
     pub stance: f64,
     /// Distance (m) from the true shin centre towards the laser at which labels are placed. The
-    /// thesis used 0.06 (with 8-10 cm radii); about 0.025 matches where the real LTGAD annotations
-    /// sit relative to the laser points.
-    #[arg(long, default_value_t = 0.06)]
+    /// default matches where the real LTGAD annotations sit relative to the laser points; the
+    /// thesis used 0.06 (with 8-10 cm radii).
+    #[arg(long, default_value_t = walker::Options::default().centre_offset)]
     pub centre_offset: f64,
     /// Swing-time asymmetry: the right leg's forward half-cycle lasts (1 + A)/2 of the cycle.
     /// Without it each walk draws A from [-0.05, 0.05].

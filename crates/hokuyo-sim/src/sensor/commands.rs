@@ -2,26 +2,6 @@
 
 use super::*;
 
-/// The status of a request line that does not parse, as a sensor answers it.
-///
-/// `MD`/`MS`/`ME` number their non-numeric skip and count fields `06` and `07` (after `04` end
-/// out of range and `05` end before start), unlike the `0(n+1)` rule for other fields.
-fn parse_error_status(err: &RequestError) -> Option<[u8; 2]> {
-    match err {
-        RequestError::NotNumeric {
-            command: "MD" | "MS" | "ME",
-            field: 3,
-            ..
-        } => Some(*b"06"),
-        RequestError::NotNumeric {
-            command: "MD" | "MS" | "ME",
-            field: 4,
-            ..
-        } => Some(*b"07"),
-        other => other.status(),
-    }
-}
-
 /// The motor level a `CR` parameter asks for: `00`-`10` as given, `99` (reset) is `00`; other
 /// values are invalid.
 fn motor_level(parameter: u8) -> Option<u8> {
@@ -60,7 +40,7 @@ impl SimSensor {
         let status = match parsed {
             Err(err) => {
                 log::debug!("request {:?}: {err}", String::from_utf8_lossy(line));
-                parse_error_status(&err).unwrap_or(*b"0E")
+                err.status().unwrap_or(*b"0E")
             }
             Ok(request) => match self.answer(now, &request, line, out) {
                 None => return,
