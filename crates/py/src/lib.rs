@@ -6,6 +6,7 @@
 mod arrays;
 mod conventions;
 mod errors;
+mod frames;
 mod recording;
 mod simulate;
 
@@ -16,6 +17,7 @@ use pyo3::prelude::*;
 fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     conventions::register(m)?;
+    frames::register(m)?;
     recording::register(m)?;
     simulate::register(m)?;
     Ok(())

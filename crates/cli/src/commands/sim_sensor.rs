@@ -1,7 +1,7 @@
 //! `ltgad sim sensor`: serve a simulated Hokuyo on TCP or a pseudo-terminal until interrupted.
 
+use crate::scene::{range_source, Scene};
 use anyhow::Context;
-use clap::ValueEnum;
 use hokuyo_sim::{Faults, PtyServer, Shutdown, SimConfig, SimSensor, TcpServer};
 use scip::Model;
 use std::path::PathBuf;
@@ -27,6 +27,9 @@ pub struct Args {
     /// What the laser sees.
     #[arg(long, value_enum, default_value_t = Scene::Room)]
     pub scene: Scene,
+    /// With `--scene walker`: walk in directions where one leg hides the other.
+    #[arg(long)]
+    pub occlusions: bool,
     /// Serial number reported by VV (default: the model's sample number).
     #[arg(long, value_name = "TEXT")]
     pub serial_number: Option<String>,
@@ -42,7 +45,7 @@ pub struct Args {
     /// Probability (0-1) that a scan carries one line with a wrong checksum.
     #[arg(long, value_name = "P", default_value_t = 0.0)]
     pub checksum_error_rate: f64,
-    /// Seed for the choice of corrupted scans.
+    /// Seed for the choice of corrupted scans and for the simulated walk.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub seed: u64,
     /// Drop the connection after N scans (a pseudo-terminal is unplugged and re-created).
@@ -57,13 +60,6 @@ pub struct Args {
     /// ...for this many milliseconds.
     #[arg(long, value_name = "MS", default_value_t = 3000)]
     pub stall_ms: u64,
-}
-
-/// The scenes the simulated laser can look at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Scene {
-    /// A static room with one pillar.
-    Room,
 }
 
 fn parse_model(name: &str) -> Result<Model, String> {
@@ -97,9 +93,8 @@ impl Args {
 
     fn sensor(&self) -> anyhow::Result<SimSensor> {
         let config = self.config();
-        Ok(match self.scene {
-            Scene::Room => SimSensor::new(config)?,
-        })
+        let source = range_source(self.scene, self.model, self.seed, self.occlusions)?;
+        Ok(SimSensor::with_source(config, source)?)
     }
 }
 

@@ -76,6 +76,15 @@ def shift_keeps_inside(
     size: int = 112,
     margin: float = 0.05,
 ) -> npt.NDArray[np.bool_]: ...
+def scan_to_points(
+    ranges_mm: Any,
+    sensor: str = "UBG-04LX-F01",
+    first_step: int | None = None,
+    cluster: int = 1,
+    upside_down: bool = False,
+    yaw: float = 0.0,
+    offset: tuple[float, float] = (0.0, 0.0),
+) -> npt.NDArray[np.float64]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
 def simulate(
