@@ -1,22 +1,27 @@
 """The binding's raster, label grid, cell units and augmentations (ltgad-geom through pyo3)."""
 
+import importlib.util
+from pathlib import Path
+
 import ltgad
 import numpy as np
 import pytest
 
 
-def numpy_raster(points: np.ndarray, size: int = 112) -> np.ndarray:
-    """The documented mapping written out in numpy, to check the binding against."""
-    x0, x1, y0, y1 = ltgad.DEFAULT_BOX
-    out = np.zeros((points.shape[0], size, size), np.uint8)
-    x = points[..., 0].astype(np.float64)
-    y = points[..., 1].astype(np.float64)
-    row = np.floor((y1 - y) / (y1 - y0) * size)
-    col = np.floor((x - x0) / (x1 - x0) * size)
-    ok = (row >= 0) & (row < size) & (col >= 0) & (col < size) & ~((x == 0) & (y == 0))
-    f, _ = np.nonzero(ok)
-    out[f, row[ok].astype(int), col[ok].astype(int)] = 1
-    return out
+def load_numpy_reference():
+    """The benchmark's numpy version of the documented mappings (crates/py/bench/bench_binding.py)."""
+    path = Path(__file__).resolve().parent.parent / "crates" / "py" / "bench" / "bench_binding.py"
+    spec = importlib.util.spec_from_file_location("bench_binding", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+REFERENCE = load_numpy_reference()
+
+
+def numpy_raster(points: np.ndarray) -> np.ndarray:
+    return REFERENCE.numpy_batch(points, np.tile([-0.1, 0.6, 0.1, 0.6], (points.shape[0], 1)))[0]
 
 
 def test_constants_describe_the_grid():
@@ -68,6 +73,7 @@ def test_labels_round_trip_within_a_micrometre():
     back, conf = ltgad.decode_labels(grid)
     assert np.abs(back - centers).max() < 1e-6
     np.testing.assert_array_equal(conf, np.ones((500, 2), np.float32))
+    np.testing.assert_allclose(grid, REFERENCE.numpy_batch(np.zeros((500, 0, 2)), centers)[1], atol=1e-6)
     back2, _ = ltgad.decode_labels(grid.reshape(500, 7, 7, 6))
     np.testing.assert_array_equal(back, back2)
 

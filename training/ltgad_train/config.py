@@ -31,7 +31,7 @@ class TrackerConfig:
     cell: str = "lstm"  # lstm (thesis) | gru
     hidden: int = 294  # hidden size; must be 294 when the output is the hidden state itself
     layers: int = 1  # stacked recurrent layers (thesis: 1)
-    residual: bool = False  # output = CNN grid + hidden state (starts as the identity) instead of the hidden state
+    residual: bool = False  # output = CNN grid + gain * hidden state (gain starts at 0, i.e. the CNN)
 
 
 @dataclass

@@ -117,11 +117,13 @@ class TrackerRNN(nn.Module):
         if cfg.hidden != GRID_VALUES:
             raise ValueError(f"tracker.hidden must be {GRID_VALUES} (the output is the hidden state)")
         self.rnn = _rnn(cfg.cell, GRID_VALUES, cfg.hidden, cfg.layers, 0.0, False)
-        self.residual = cfg.residual
+        # residual variant: revised grid = CNN grid + gain * hidden state, gain starting at zero, so the
+        # untrained tracker is exactly the CNN and training can only move it from there
+        self.gain = nn.Parameter(torch.zeros(GRID_VALUES)) if cfg.residual else None
 
     def forward(self, grid: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
         y, state = _run(self.rnn, grid, state)
-        return (grid + y if self.residual else y), state
+        return (grid + self.gain * y if self.gain is not None else y), state
 
 
 class Tracker(nn.Module):

@@ -78,12 +78,12 @@ def fit(
     )
     t0 = time.monotonic() - elapsed
     losses: list[float] = []
-    evaluated = history[-1]["step"] if history else 0
+    evaluated = history[-1]["step"] if history else -1
     while True:
         elapsed = time.monotonic() - t0
         progress = max(elapsed / budget, step / stage.max_steps)
         done = progress >= 1.0
-        if step > evaluated and (step % stage.eval_every == 0 or done):
+        if step > evaluated and (step % stage.eval_every == 0 or done):  # step 0: the starting point counts too
             evaluated = step
             module.eval()
             metric, info = val_fn()

@@ -88,12 +88,12 @@ def test_fit_resumes_from_its_checkpoint(tmp_path: Path, segments: list[D.Segmen
     first = fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, tmp_path, resume=False)
     assert first["steps"] == 4
     last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
-    assert [h["step"] for h in last["history"]] == [2, 4]
+    assert [h["step"] for h in last["history"]] == [0, 2, 4]
     cfg.train_gait.max_steps = 8
     second = fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, tmp_path, resume=True)
     assert second["steps"] == 8
     last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
-    assert [h["step"] for h in last["history"]] == [2, 4, 6, 8]
+    assert [h["step"] for h in last["history"]] == [0, 2, 4, 6, 8]
     assert second["best_val"] <= first["best_val"]
 
 

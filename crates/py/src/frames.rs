@@ -21,13 +21,7 @@ fn scan_to_points<'py>(
     yaw: f64,
     offset: (f64, f64),
 ) -> PyResult<Bound<'py, PyAny>> {
-    let model = scip::Model::from_name(sensor).ok_or_else(|| {
-        let names: Vec<&str> = scip::Model::ALL.iter().map(|m| m.name()).collect();
-        PyValueError::new_err(format!(
-            "unknown sensor {sensor:?}; known: {}",
-            names.join(", ")
-        ))
-    })?;
+    let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let params = model.parameters();
     let geometry = geom::ScanGeometry::from(&params);
     let mounting = geom::Mounting {

@@ -107,13 +107,7 @@ fn simulate(
     occlusions: bool,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Recording> {
-    let model = scip::Model::from_name(sensor).ok_or_else(|| {
-        let names: Vec<&str> = scip::Model::ALL.iter().map(|m| m.name()).collect();
-        PyValueError::new_err(format!(
-            "unknown sensor {sensor:?}; known: {}",
-            names.join(", ")
-        ))
-    })?;
+    let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let mut opts = Options {
         frames,
         seed,

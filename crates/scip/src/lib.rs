@@ -54,7 +54,7 @@ pub use connect::ConnectOptions;
 pub use device::{Device, Reply, StreamSpec};
 pub use error::Error;
 pub use framer::{Block, FrameError, Framer, FramerStats, Limits};
-pub use params::{Model, Parameters};
+pub use params::{Model, Parameters, UnknownModel};
 pub use reply::{Info, ReplyError, Status, Version};
 pub use request::{Request, RequestError};
 pub use scan::{Scan, ScanReply};

@@ -72,6 +72,11 @@ impl Model {
             .find(|m| m.name().eq_ignore_ascii_case(name))
     }
 
+    /// Looks a model up by name (any case), or says which names exist.
+    pub fn parse(name: &str) -> Result<Model, UnknownModel> {
+        Model::from_name(name).ok_or_else(|| UnknownModel(name.to_string()))
+    }
+
     /// The `PP` values of this model.
     pub fn parameters(self) -> Parameters {
         let (dmin, dmax, ares, amin, amax, afrt, scan_rpm) = match self {
@@ -93,6 +98,32 @@ impl Model {
     }
 }
 
+impl std::str::FromStr for Model {
+    type Err = UnknownModel;
+
+    fn from_str(name: &str) -> Result<Model, UnknownModel> {
+        Model::parse(name)
+    }
+}
+
+/// A model name this project does not know.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownModel(pub String);
+
+impl std::fmt::Display for UnknownModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
+        write!(
+            f,
+            "unknown sensor model {:?}; expected one of {}",
+            self.0,
+            names.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownModel {}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,6 +134,8 @@ mod tests {
             assert_eq!(Model::from_name(&m.name().to_lowercase()), Some(m));
         }
         assert_eq!(Model::from_name("UXM"), None);
+        let err = "UXM".parse::<Model>().unwrap_err().to_string();
+        assert!(err.contains("\"UXM\"") && err.contains("UST-10LX"), "{err}");
         assert!((Model::Ubg04lxF01.parameters().scan_period_ms() - 28.0).abs() < 0.01);
         assert_eq!(Model::Urg04lx.parameters().scan_period_ms(), 100.0);
         assert_eq!(Model::Utm30lx.parameters().step_count(), 1081);

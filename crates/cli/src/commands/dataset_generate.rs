@@ -24,7 +24,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Sensor model: URG-04LX, UBG-04LX-F01, UTM-30LX or UST-10LX (beams, field, period).
-    #[arg(long, default_value = "UBG-04LX-F01", value_parser = parse_model)]
+    #[arg(long, default_value = "UBG-04LX-F01")]
     pub sensor: Model,
     /// Keep the walking direction where one leg hides the other at every step.
     #[arg(long)]
@@ -62,16 +62,6 @@ pub struct Args {
     /// the right and the left leg (0 = hidden).
     #[arg(long)]
     pub truth: bool,
-}
-
-fn parse_model(name: &str) -> Result<Model, String> {
-    Model::from_name(name).ok_or_else(|| {
-        let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
-        format!(
-            "unknown sensor model `{name}`; expected one of {}",
-            known.join(", ")
-        )
-    })
 }
 
 impl Args {

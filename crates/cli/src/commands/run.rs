@@ -26,7 +26,7 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     pub scans: Option<u64>,
     /// Model of the built-in simulated sensor used when no sensor is named.
-    #[arg(long, value_name = "NAME", default_value = "UBG-04LX-F01", value_parser = parse_model)]
+    #[arg(long, value_name = "NAME", default_value = "UBG-04LX-F01")]
     pub sim_model: Model,
     /// Seed of the simulated walk.
     #[arg(long, default_value_t = 0)]
@@ -57,16 +57,6 @@ pub enum Format {
     Text,
     /// One JSON object per scan.
     Jsonl,
-}
-
-fn parse_model(name: &str) -> Result<Model, String> {
-    Model::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
-        format!(
-            "unknown model {name:?}; expected one of {}",
-            names.join(", ")
-        )
-    })
 }
 
 /// The built-in simulated walker sensor, served on an ephemeral loopback port.

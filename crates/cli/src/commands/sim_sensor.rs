@@ -15,7 +15,7 @@ const DEFAULT_ADDR: &str = "127.0.0.1:10940";
 #[command(group = clap::ArgGroup::new("transport").multiple(false))]
 pub struct Args {
     /// Model to imitate: URG-04LX, UBG-04LX-F01, UTM-30LX or UST-10LX (any case).
-    #[arg(long, value_name = "NAME", default_value = "UBG-04LX-F01", value_parser = parse_model)]
+    #[arg(long, value_name = "NAME", default_value = "UBG-04LX-F01")]
     pub model: Model,
     /// Serve on TCP at ADDR, one client at a time (the default transport, at 127.0.0.1:10940;
     /// name 0.0.0.0 to serve every interface).
@@ -60,16 +60,6 @@ pub struct Args {
     /// ...for this many milliseconds.
     #[arg(long, value_name = "MS", default_value_t = 3000)]
     pub stall_ms: u64,
-}
-
-fn parse_model(name: &str) -> Result<Model, String> {
-    Model::from_name(name).ok_or_else(|| {
-        let names: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
-        format!(
-            "unknown model {name:?}; expected one of {}",
-            names.join(", ")
-        )
-    })
 }
 
 impl Args {
