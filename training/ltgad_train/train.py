@@ -173,13 +173,18 @@ def prepare(cfg: RunConfig) -> Data:
     return Data(real_train, real_val, syn_train, syn_val)
 
 
-def _val_tracking(runner: TorchRunner, data: Data) -> tuple[float, dict[str, float]]:
+def _val_tracking(runner: TorchRunner, data: Data, select: str) -> tuple[float, dict[str, float]]:
+    """Mean error (cm) on the real and the simulated validation frames; `select` says which one decides."""
     info = {}
     if data.real_val:
         info["val_real_cm"] = tracking_of(run_segments(runner, data.real_val, with_gait=False))["mean_cm"]
     if data.syn_val:
         info["val_syn_cm"] = tracking_of(run_segments(runner, data.syn_val, with_gait=False))["mean_cm"]
-    return info.get("val_real_cm", info.get("val_syn_cm", float("nan"))), info
+    if select not in ("real", "synthetic", "mean"):
+        raise ValueError(f"select must be real, synthetic or mean, got {select!r}")
+    wanted = {"real": ["val_real_cm"], "synthetic": ["val_syn_cm"], "mean": ["val_real_cm", "val_syn_cm"]}[select]
+    values = [info[k] for k in wanted if k in info] or list(info.values())
+    return (float(np.mean(values)) if values else float("nan")), info
 
 
 def stage_cnn(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bool) -> dict:
@@ -199,7 +204,17 @@ def stage_cnn(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: boo
         return grid_loss(bundle.cnn(b.raster), b.conf, b.cells, b.mask, cfg.loss.alpha)
 
     runner = TorchRunner(bundle, cnn_only=True)
-    return fit("cnn", bundle, bundle.cnn, step, lambda: _val_tracking(runner, data), cfg.train_cnn, cfg, out, resume)
+    return fit(
+        "cnn",
+        bundle,
+        bundle.cnn,
+        step,
+        lambda: _val_tracking(runner, data, cfg.select),
+        cfg.train_cnn,
+        cfg,
+        out,
+        resume,
+    )
 
 
 @dataclass
@@ -290,7 +305,9 @@ def stage_tracker(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume:
         return grid_loss(y, b.conf, b.cells, b.mask, cfg.loss.alpha, cfg.loss.beta)
 
     runner = TorchRunner(bundle)
-    summary = fit("tracker", bundle, bundle.rnn, step, lambda: _val_tracking(runner, data), st, cfg, out, resume)
+    summary = fit(
+        "tracker", bundle, bundle.rnn, step, lambda: _val_tracking(runner, data, cfg.select), st, cfg, out, resume
+    )
     summary["cache_s"] = round(time.monotonic() - t - summary["minutes"] * 60, 1)
     for p in bundle.cnn.parameters():
         p.requires_grad_(True)

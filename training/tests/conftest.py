@@ -21,6 +21,8 @@ def tiny_config(out: str = "") -> RunConfig:
     cfg = RunConfig(out=out)
     cfg.cnn.filters = 4
     cfg.cnn.hidden = 32
+    cfg.cnn.out_activation = "none"  # the shipped configuration
+    cfg.tracker.residual = True
     cfg.gait.hidden = 8
     cfg.data.real = ""
     cfg.data.synthetic_chunk = 150
@@ -38,6 +40,7 @@ def tiny_bundle(seed: int = 0) -> Bundle:
             m.running_var.uniform_(0.5, 2.0)
             m.weight.data.uniform_(0.5, 1.5)
             m.bias.data.uniform_(-0.2, 0.2)
+    bundle.rnn.gain.data.uniform_(-1.0, 1.0)  # a trained-looking tracker (the gain starts at zero)
     bundle.gait.set_normalisation(torch.tensor([0.0, 0.5, 0.0, 0.5]), torch.tensor([0.1, 0.15, 0.1, 0.15]))
     return bundle.eval()
 

@@ -126,3 +126,16 @@ def test_data_split_keeps_segments_apart(segments: list[D.Segment]) -> None:
     assert [len(s) for s in train] == [120, 120] and [len(s) for s in val] == [30, 30]
     assert val[0].name.endswith(":120-149")
     assert isinstance(Data(train, val, [], []), Data)
+
+
+def test_untrained_residual_tracker_is_the_cnn() -> None:
+    cfg = tiny_config()
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    x = (torch.rand(6, 1, 112, 112) > 0.98).float()
+    with torch.no_grad():
+        grid, _ = bundle.tracker()(x)
+        torch.testing.assert_close(grid, bundle.cnn(x))
+    cfg.tracker.residual = False
+    plain = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    with torch.no_grad():
+        assert plain.rnn.gain is None and float(plain.tracker()(x)[0].abs().max()) < 1.0  # tanh-bounded LSTM output
