@@ -1,11 +1,12 @@
 """Shared fixtures of the cross-language tests."""
 
+import os
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-REAL_DATA = REPO.parent / "shared" / "data" / "ltgad-real"
+REAL_DATA = Path(os.environ.get("LTGAD_REAL_DATA", REPO.parent / "shared" / "data" / "ltgad-real"))
 
 
 @pytest.fixture
