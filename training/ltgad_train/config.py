@@ -112,7 +112,8 @@ class RunConfig:
     train_cnn: StageConfig = _stage(lr=1e-3, batch=64, budget_minutes=12.0, eval_every=300)  # noqa: RUF009
     train_tracker: StageConfig = _stage(lr=1e-3, batch=16, seq_len=48, budget_minutes=4.0, eval_every=100)  # noqa: RUF009
     train_gait: StageConfig = _stage(lr=3e-3, batch=16, seq_len=128, budget_minutes=1.5, eval_every=100)  # noqa: RUF009
-    select: str = "mean"  # tracking validation metric that picks checkpoints: real | synthetic | mean (of both)
+    select: str = "mean"  # validation metric that picks tracker checkpoints: real | synthetic | mean (of both)
+    select_cnn: str = "mean"  # the same for the cnn stage
     tracker_variants: int = 4  # augmented copies of each real segment whose CNN outputs are cached for the tracker
     tracker_synthetic_frames: int = 12000  # simulated frames (half occlusion-heavy) cached for the tracker
     gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model

@@ -209,7 +209,7 @@ def stage_cnn(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: boo
         bundle,
         bundle.cnn,
         step,
-        lambda: _val_tracking(runner, data, cfg.select),
+        lambda: _val_tracking(runner, data, cfg.select_cnn),
         cfg.train_cnn,
         cfg,
         out,

@@ -23,7 +23,7 @@ $PY -m ltgad_train train --resume --out "$RUNS/pretrain2" \
     train_cnn.budget_minutes=3 train_cnn.eval_every=150 data.synthetic_val_frames=1000
 # 3. all seven real recordings + synthetic walks: cnn -> tracker (residual) -> gait
 $PY -m ltgad_train train --resume --out "$RUNS/final" \
-    --set data.real="$DATA" init_cnn="$RUNS/pretrain2/cnn.pt" cnn.out_activation=none tracker.residual=true \
+    --set data.real="$DATA" init_cnn="$RUNS/pretrain2/cnn.pt" cnn.out_activation=none tracker.residual=true select_cnn=real \
     train_cnn.budget_minutes=8 train_cnn.lr=5e-4 train_tracker.budget_minutes=3 train_gait.budget_minutes=1.5 \
     data.synthetic_val_frames=1000
 $PY -m ltgad_train evaluate --torch "$RUNS/final/model.pt" --data "$DATA" --per-recording \
