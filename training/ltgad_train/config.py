@@ -68,6 +68,9 @@ class DataConfig:
     synthetic_fraction: float = 0.4  # share of synthetic frames in each training batch
     stance_min: float = 0.6  # simulated stance fraction range (real patients: about 0.68)
     stance_max: float = 0.75
+    # Label offset (m) of simulated walks towards the laser. The shipped models were trained with 0.06;
+    # the simulator's own default, 0.025, matches where the real annotations sit (next retrain).
+    centre_offset: float = 0.06
     seed: int = 0  # base seed of the simulator; validation and test sets use disjoint seeds
     mirror_p: float = 0.5  # probability of mirroring a sample (legs and gait states swap)
     shift_p: float = 0.75  # probability of a pixel shift (thesis: 6 of 8 copies shifted)

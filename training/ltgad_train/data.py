@@ -145,7 +145,7 @@ _SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across
 
 def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
     """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
-    key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, which)
+    key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which)
     if key not in _SIMULATED:
         _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
     return _SIMULATED[key]
@@ -158,7 +158,9 @@ def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: 
     while frames > 0:
         n = min(frames, cfg.synthetic_chunk)
         stance = float(rng.uniform(cfg.stance_min, cfg.stance_max))
-        rec = ltgad.simulate(n, seed=seed + k, occlusions=occlusions, stance_fraction=stance)
+        rec = ltgad.simulate(
+            n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset
+        )
         name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
         out.extend(recording_segments(rec, which, synthetic=True, name=name))
         frames -= n
