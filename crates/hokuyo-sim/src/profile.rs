@@ -114,17 +114,7 @@ impl Profile {
 
     /// The `PP` reply fields in order.
     pub fn parameter_fields(&self) -> Vec<(&'static str, String)> {
-        let p = &self.parameters;
-        vec![
-            ("MODL", p.model.clone()),
-            ("DMIN", p.dmin.to_string()),
-            ("DMAX", p.dmax.to_string()),
-            ("ARES", p.ares.to_string()),
-            ("AMIN", p.amin.to_string()),
-            ("AMAX", p.amax.to_string()),
-            ("AFRT", p.afrt.to_string()),
-            ("SCAN", p.scan_rpm.to_string()),
-        ]
+        self.parameters.fields()
     }
 
     /// The `VV` reply fields in order, with serial number `serial`.

@@ -27,6 +27,20 @@ impl Parameters {
         60_000.0 / f64::from(self.scan_rpm.max(1))
     }
 
+    /// The `PP` reply's `KEY:VALUE` fields in the order sensors send them.
+    pub fn fields(&self) -> Vec<(&'static str, String)> {
+        vec![
+            ("MODL", self.model.clone()),
+            ("DMIN", self.dmin.to_string()),
+            ("DMAX", self.dmax.to_string()),
+            ("ARES", self.ares.to_string()),
+            ("AMIN", self.amin.to_string()),
+            ("AMAX", self.amax.to_string()),
+            ("AFRT", self.afrt.to_string()),
+            ("SCAN", self.scan_rpm.to_string()),
+        ]
+    }
+
     /// Number of measurable steps (`AMAX - AMIN + 1`).
     pub fn step_count(&self) -> usize {
         (self.amax.saturating_sub(self.amin) + 1) as usize

@@ -273,17 +273,9 @@ impl Sensor {
                 let p = &self.script.params;
                 let mut out = self.status(req, b"00");
                 out.truncate(out.len() - end.len());
-                for (k, v) in [
-                    ("MODL", p.model.clone()),
-                    ("DMIN", p.dmin.to_string()),
-                    ("DMAX", p.dmax.to_string()),
-                    ("ARES", p.ares.to_string()),
-                    ("AMIN", p.amin.to_string()),
-                    ("AMAX", p.amax.to_string()),
-                    ("AFRT", p.afrt.to_string()),
-                    ("SCAN", p.scan_rpm.to_string()),
-                    ("XTRA", "a;b:c".into()),
-                ] {
+                let mut fields = p.fields();
+                fields.push(("XTRA", "a;b:c".into()));
+                for (k, v) in fields {
                     key_value(&mut out, k, &v, end);
                 }
                 out.extend_from_slice(end);
