@@ -45,24 +45,36 @@ impl Raster {
         }
     }
 
-    /// Clears `out` (length [`Raster::pixels`]) and marks the pixel of every point.
-    pub fn rasterize_into<I: IntoIterator<Item = (f64, f64)>>(&self, points: I, out: &mut [u8]) {
+    /// Clears `out` (length [`Raster::pixels`]) and marks the pixel of every point; returns how
+    /// many points fell inside the raster.
+    pub fn rasterize_into<I: IntoIterator<Item = (f64, f64)>>(
+        &self,
+        points: I,
+        out: &mut [u8],
+    ) -> usize {
         out.fill(0);
-        self.mark_into(points, out);
+        self.mark_into(points, out)
     }
 
     /// Marks the pixel of every point in `out` without clearing it first (for buffers known to
-    /// be zero, such as a freshly allocated batch).
+    /// be zero, such as a freshly allocated batch); returns how many points fell inside the raster.
     ///
     /// # Panics
     /// If `out` has the wrong length (a programming error, not an input error).
-    pub fn mark_into<I: IntoIterator<Item = (f64, f64)>>(&self, points: I, out: &mut [u8]) {
+    pub fn mark_into<I: IntoIterator<Item = (f64, f64)>>(
+        &self,
+        points: I,
+        out: &mut [u8],
+    ) -> usize {
         assert_eq!(out.len(), self.pixels(), "raster buffer length");
+        let mut inside = 0;
         for (x, y) in points {
             if let Some((r, c)) = self.cell(x, y) {
                 out[r * self.size + c] = 1;
+                inside += 1;
             }
         }
+        inside
     }
 
     /// The metres that one pixel spans along (x, y).
@@ -94,7 +106,10 @@ mod tests {
         assert_eq!(r.cell(f64::NAN, 0.5), None);
         assert_eq!(r.cell(0.0, 1.0), Some((22, 56)));
         let mut img = vec![7u8; r.pixels()];
-        r.rasterize_into([(0.0, 1.0), (0.0, 1.0), (0.0, 5.0)], &mut img);
+        assert_eq!(
+            r.rasterize_into([(0.0, 1.0), (0.0, 1.0), (0.0, 5.0)], &mut img),
+            2
+        );
         assert_eq!(img.iter().map(|&p| p as usize).sum::<usize>(), 1);
         assert_eq!(img[22 * 112 + 56], 1);
     }

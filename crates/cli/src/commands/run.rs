@@ -209,13 +209,9 @@ impl Pipeline {
             &scan.ranges,
             &mut self.points,
         );
-        self.raster
-            .rasterize_into(self.points.iter().map(|p| (p[0], p[1])), &mut self.image);
         let in_box = self
-            .points
-            .iter()
-            .filter(|p| self.raster.cell(p[0], p[1]).is_some())
-            .count();
+            .raster
+            .rasterize_into(self.points.iter().map(|p| (p[0], p[1])), &mut self.image);
         let occupied = self.image.iter().filter(|&&p| p != 0).count();
         self.scans += 1;
         match self.format {
