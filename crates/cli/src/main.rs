@@ -3,12 +3,14 @@
 
 mod cli;
 mod commands;
+mod logger;
 mod scene;
 
 use clap::Parser;
 
 fn main() {
     let cli = cli::Cli::parse();
+    logger::init();
     if let Err(err) = commands::dispatch(cli.command) {
         eprintln!("ltgad: error: {err:#}");
         std::process::exit(1);

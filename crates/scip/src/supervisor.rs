@@ -156,7 +156,7 @@ impl<T: Read + Write, F: FnMut() -> io::Result<T>> Supervisor<T, F> {
                     true
                 };
                 if link_lost {
-                    log::warn!("link lost: {e}");
+                    log::debug!("link lost: {e}");
                     self.device = None;
                     self.attempt = 0;
                     self.bad_scans = 0;
@@ -224,7 +224,7 @@ impl<T: Read + Write, F: FnMut() -> io::Result<T>> Supervisor<T, F> {
             }
             Err(e) => {
                 self.attempt += 1;
-                log::warn!("connect attempt {} failed: {e}", self.attempt);
+                log::debug!("connect attempt {} failed: {e}", self.attempt);
                 let delay = self.backoff(self.attempt);
                 Event::Retrying {
                     attempt: self.attempt,
