@@ -26,6 +26,16 @@ def test_constructor_strips_padding_and_keeps_labels():
     assert rec.leg_hits is None
 
 
+def test_constructor_rejects_inconsistent_recordings():
+    pts = np.zeros((3, 1, 2), np.float32)
+    cen = np.zeros((3, 4), np.float32)
+    with pytest.raises(ltgad.DatasetError, match="invalid recording"):
+        ltgad.Recording(pts, cen, segments=[(0, 5)])
+    pts[1, 0] = [np.inf, 0.5]
+    with pytest.raises(ltgad.DatasetError, match="frame 1"):
+        ltgad.Recording(pts, cen)
+
+
 def test_write_then_read_gives_the_same_arrays(tmp_path):
     rec = small_recording()
     ltgad.write_recording(tmp_path / "tiny", rec)

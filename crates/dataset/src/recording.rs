@@ -122,10 +122,10 @@ impl Recording {
         }
         let frames = self.frames();
         for i in 0..frames {
-            let point = self
-                .frame_points(i)
-                .iter()
-                .find(|[x, y]| !x.is_finite() || !y.is_finite() || (*x == 0.0 && *y == 0.0));
+            let point = self.frame_points(i).iter().find(|[x, y]| {
+                let (x, y) = (f64::from(*x), f64::from(*y));
+                !x.is_finite() || !y.is_finite() || is_no_point(x, y)
+            });
             if let Some([x, y]) = point {
                 return bad(format!("frame {i} has the point ({x}, {y}); points must be finite and not 0,0 (padding)"));
             }

@@ -50,24 +50,18 @@ impl Recording {
             )));
         }
         let pv = points.values();
+        let cv = centers.values();
         let mut inner = Inner {
             name,
             ..Inner::default()
         };
-        inner.frame_starts.push(0);
         for f in 0..frames {
-            for p in pv[f * per_frame * 2..(f + 1) * per_frame * 2].chunks_exact(2) {
-                if !geom::is_no_point(p[0], p[1]) {
-                    inner.points.push([p[0] as f32, p[1] as f32]);
-                }
-            }
-            inner.frame_starts.push(inner.points.len());
+            let pts = pv[f * per_frame * 2..(f + 1) * per_frame * 2]
+                .chunks_exact(2)
+                .map(|p| [p[0] as f32, p[1] as f32]);
+            let c = &cv[f * 4..f * 4 + 4];
+            inner.push_frame(pts, [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32]);
         }
-        let cv = centers.values();
-        inner.centers = cv
-            .chunks_exact(4)
-            .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32])
-            .collect();
         if let Some(g) = gait {
             let codes = g.as_array().to_vec();
             if codes.len() != frames {
@@ -80,6 +74,9 @@ impl Recording {
         }
         inner.segments = segments_from(segments);
         inner.gait_segments = segments_from(gait_segments);
+        inner.validate().map_err(|e| {
+            DatasetError::new_err(format!("invalid recording {:?}: {e}", inner.name))
+        })?;
         Ok(Recording {
             inner,
             leg_hits: None,
