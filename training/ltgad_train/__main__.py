@@ -1,11 +1,11 @@
-"""Command line: ``python -m ltgad_train {train,evaluate,export,loo} ...``.
+"""Command line: ``python -m ltgad_train {train,evaluate,export,loo,analyse} ...``.
 
 Examples::
 
-    python -m ltgad_train train --out runs/final --set train_cnn.budget_minutes=12
+    python -m ltgad_train train --out runs/final --set train_cnn.max_steps=2300
     python -m ltgad_train export --checkpoint runs/final/model.pt --out models
-    python -m ltgad_train evaluate --data /work/shared/data/ltgad-real --models models --json
-    python -m ltgad_train loo --out runs/loo --set train_cnn.budget_minutes=3
+    python -m ltgad_train evaluate --data ../shared/data/ltgad-real --models models --json
+    python -m ltgad_train loo --by subject --out runs/loso
 """
 
 from __future__ import annotations
@@ -30,11 +30,9 @@ def _run_config(args: argparse.Namespace) -> C.RunConfig:
     if args.out:
         cfg.out = args.out
     if getattr(args, "budget_minutes", None) is not None:
-        # split a total budget over the stages in the default proportions
-        stages = (cfg.train_cnn, cfg.train_tracker, cfg.train_gait)
-        total = sum(s.budget_minutes for s in stages)
-        for s in stages:
-            s.budget_minutes = s.budget_minutes * args.budget_minutes / total
+        # a total wall-clock limit, split over the stages (cnn 65 %, tracker 25 %, gait 10 %)
+        for s, share in ((cfg.train_cnn, 0.65), (cfg.train_tracker, 0.25), (cfg.train_gait, 0.1)):
+            s.budget_minutes = share * args.budget_minutes
     return cfg
 
 
@@ -61,8 +59,21 @@ def cmd_loo(args: argparse.Namespace) -> int:
     from .loo import run_loo
 
     cfg = _run_config(args)
-    report = run_loo(cfg, folds=[f for f in (args.folds or "").split(",") if f], resume=args.resume)
+    folds = [f for f in (args.folds or "").split(",") if f]
+    report = run_loo(cfg, folds=folds, resume=args.resume, by=args.by)
     print(json.dumps(_json_safe(report["mean"]), indent=2))
+    return 0
+
+
+def cmd_analyse(args: argparse.Namespace) -> int:
+    from .analysis import analyse_loo, markdown
+
+    report = analyse_loo(Path(args.loo), args.data, Path(args.plots) if args.plots else None)
+    if not report:
+        raise ValueError(f"{args.loo}: no finished folds (no */result.json)")
+    text = markdown(report)
+    (Path(args.loo) / "analysis.md").write_text(text)
+    print(text)
     return 0
 
 
@@ -126,17 +137,24 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--out", help="output folder (default: config out)")
         p.add_argument("--config", help="JSON config (e.g. a run's config.json) to start from")
         p.add_argument("--set", nargs="*", metavar="KEY=VALUE", help="config overrides, e.g. cnn.filters=32")
-        p.add_argument("--budget-minutes", type=float, help="total budget, split over the stages in proportion")
+        p.add_argument("--budget-minutes", type=float, help="optional total wall-clock limit, split over the stages")
         p.add_argument("--resume", action="store_true", help="continue from the checkpoints in --out")
 
     p = sub.add_parser("train", help="staged training (cnn, tracker, gait)")
     train_args(p)
     p.set_defaults(func=cmd_train)
 
-    p = sub.add_parser("loo", help="leave-one-recording-out over the real recordings")
+    p = sub.add_parser("loo", help="leave-one-out over the real recordings: by recording (LOO) or subject (LOSO)")
     train_args(p)
-    p.add_argument("--folds", help="comma-separated recordings to test (default: all)")
+    p.add_argument("--by", choices=("recording", "subject"), default="recording", help="what one fold holds out")
+    p.add_argument("--folds", help="comma-separated folds to test: recordings, or subjects s1,s11 (default: all)")
     p.set_defaults(func=cmd_loo)
+
+    p = sub.add_parser("analyse", help="error analysis of every fold of a loo run (its held-out models)")
+    p.add_argument("--loo", required=True, help="the loo run folder (e.g. runs/loso)")
+    p.add_argument("--data", default="../shared/data/ltgad-real", help="the recordings (relative: to the repo root)")
+    p.add_argument("--plots", metavar="DIR", help="write <run>_<fold>_worst.png here")
+    p.set_defaults(func=cmd_analyse)
 
     p = sub.add_parser("export", help="ONNX export + model-spec.json")
     p.add_argument("--checkpoint", required=True, help="a run's model.pt")

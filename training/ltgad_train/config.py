@@ -12,6 +12,7 @@ import dataclasses
 import json
 import typing
 from dataclasses import dataclass, field
+from pathlib import Path
 
 
 @dataclass
@@ -22,6 +23,11 @@ class CNNConfig:
     hidden: int = 512  # first linear layer width (thesis text says 500, its code 512)
     dropout: float = 0.5  # dropout after the first linear layer
     out_activation: str = "relu"  # activation on the 294 outputs: relu (thesis) | none
+    # fc: the thesis's fully connected head (can learn where legs usually are in the box);
+    # conv: cell-aligned "same"-padded convs + per-cell 1x1 convolutions over each cell's features and their
+    # global max (translation-equivariant: the same weights at every cell)
+    head: str = "fc"
+    head_hidden: int = 64  # channels of the conv head's hidden 1x1 layer
 
 
 @dataclass
@@ -44,6 +50,9 @@ class GaitConfig:
     dropout: float = 0.3  # dropout between layers (thesis: 0.3)
     head: bool = True  # linear layer hidden -> 4 logits; False = last hidden state is the logits (thesis)
     bidirectional: bool = False  # offline-only variant (thesis future work); cannot stream
+    # absolute: the 4 centres (x_r, y_r, x_l, y_l); relative: (x_l - x_r, y_l - y_r), computed inside the
+    # model from the centres, so it does not depend on where in the box the patient walks
+    inputs: str = "absolute"
 
 
 @dataclass
@@ -58,7 +67,9 @@ class LossConfig:
 class DataConfig:
     """Where the frames come from and how they are augmented."""
 
-    real: str = "/work/shared/data/ltgad-real"  # folder of LTGAD recordings ('' = no real data)
+    # folder of LTGAD recordings ('' = no real data); a relative path is resolved against the repository
+    # root (the folder holding training/), not the working directory: see `resolve_data`
+    real: str = "../shared/data/ltgad-real"
     exclude: str = ""  # comma-separated recording names left out (leave-one-out test fold)
     val_fraction: float = 0.1  # trailing share of every real segment kept for validation
     synthetic_frames: int = 24000  # simulated training frames, normal walks
@@ -68,14 +79,23 @@ class DataConfig:
     synthetic_fraction: float = 0.4  # share of synthetic frames in each training batch
     stance_min: float = 0.6  # simulated stance fraction range (real patients: about 0.68)
     stance_max: float = 0.75
-    # Label offset (m) of simulated walks towards the laser. The shipped models were trained with 0.06;
-    # the simulator's own default, 0.025, matches where the real annotations sit (next retrain).
-    centre_offset: float = 0.06
+    # Label offset (m) of simulated walks towards the laser; 0.025 (the simulator's default) is where the
+    # real annotations sit (models trained before issue 8 used 0.06)
+    centre_offset: float = 0.025
     seed: int = 0  # base seed of the simulator; validation and test sets use disjoint seeds
     mirror_p: float = 0.5  # probability of mirroring a sample (legs and gait states swap)
     shift_p: float = 0.75  # probability of a pixel shift (thesis: 6 of 8 copies shifted)
     max_shift: int = 15  # shifts drawn uniformly from [-max_shift, max_shift] rows and cols
     shift_margin: float = 0.05  # shifted centres must stay this far (m) inside the box
+    # shifts: "fixed" draws from [-max_shift, max_shift]^2 (a shift that leaves the box is dropped);
+    # "box" draws uniformly from every shift that keeps both legs shift_margin inside the box
+    shift_mode: str = "fixed"
+    rotate_deg: float = 0.0  # random rotation about the laser, uniform in [-rotate_deg, rotate_deg] degrees
+    scale: float = 0.0  # random scaling about the legs' midpoint, uniform in [1 - scale, 1 + scale]
+    dropout_max: float = 0.0  # each point dropped with a probability drawn uniformly from [0, dropout_max]
+    crop_p: float = 0.0  # probability of keeping only the points inside `crop` (partial legs at its edges)
+    crop: tuple[float, ...] = (-0.25, 0.22, 0.2, 1.0)  # the authors' crop of the real recordings (x0, x1, y0, y1)
+    quantise_x: float = 0.0  # round synthetic points' x to this step (m); the real recordings use 0.01
 
 
 @dataclass
@@ -86,8 +106,8 @@ class StageConfig:
     weight_decay: float = 0.0  # Adam weight decay
     batch: int = 32  # frames (CNN) or sequences (recurrent stages) per step
     seq_len: int = 1  # frames per training sequence (recurrent stages)
-    budget_minutes: float = 10.0  # wall-clock budget of the stage; training stops when spent
-    max_steps: int = 1_000_000  # step limit (whichever of budget and steps comes first)
+    budget_minutes: float = 0.0  # wall-clock limit of the stage (0 = none; the recipe is defined by max_steps)
+    max_steps: int = 2000  # steps of the stage (with budget_minutes, whichever comes first)
     decay_at: tuple[float, ...] = (0.6, 0.85)  # progress fractions where lr is multiplied by 0.1
     eval_every: int = 200  # steps between validations (and checkpoints)
     grad_clip: float = 5.0  # gradient-norm clip (0 = off)
@@ -112,14 +132,24 @@ class RunConfig:
     gait: GaitConfig = field(default_factory=GaitConfig)
     loss: LossConfig = field(default_factory=LossConfig)
     data: DataConfig = field(default_factory=DataConfig)
-    train_cnn: StageConfig = _stage(lr=1e-3, batch=64, budget_minutes=12.0, eval_every=300)  # noqa: RUF009
-    train_tracker: StageConfig = _stage(lr=1e-3, batch=16, seq_len=48, budget_minutes=4.0, eval_every=100)  # noqa: RUF009
-    train_gait: StageConfig = _stage(lr=3e-3, batch=16, seq_len=128, budget_minutes=1.5, eval_every=100)  # noqa: RUF009
+    train_cnn: StageConfig = _stage(lr=1e-3, batch=64, max_steps=2300, eval_every=300)  # noqa: RUF009
+    train_tracker: StageConfig = _stage(lr=1e-3, batch=16, seq_len=48, max_steps=2400, eval_every=200)  # noqa: RUF009
+    train_gait: StageConfig = _stage(lr=3e-3, batch=16, seq_len=128, max_steps=10000, eval_every=500)  # noqa: RUF009
     select: str = "mean"  # validation metric that picks tracker checkpoints: real | synthetic | mean (of both)
     select_cnn: str = "mean"  # the same for the cnn stage
     tracker_variants: int = 4  # augmented copies of each real segment whose CNN outputs are cached for the tracker
     tracker_synthetic_frames: int = 12000  # simulated frames (half occlusion-heavy) cached for the tracker
     gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model
+
+
+REPO_ROOT = Path(__file__).resolve().parents[2]  # the folder holding training/ (ltgad_train is installed editable)
+
+
+def resolve_data(path: str) -> str:
+    """`path` as given if absolute or empty, else resolved against the repository root (`REPO_ROOT`)."""
+    if not path or Path(path).is_absolute():
+        return path
+    return str((REPO_ROOT / path).resolve())
 
 
 def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:

@@ -15,7 +15,8 @@ import ltgad
 import numpy as np
 import torch
 
-from .config import DataConfig
+from . import augment as A
+from .config import DataConfig, resolve_data
 
 BOX = tuple(ltgad.DEFAULT_BOX)
 SIZE = ltgad.RASTER_SIZE
@@ -145,7 +146,8 @@ _SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across
 
 def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
     """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
-    key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which)
+    key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which,
+           cfg.quantise_x)  # fmt: skip
     if key not in _SIMULATED:
         _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
     return _SIMULATED[key]
@@ -162,7 +164,9 @@ def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: 
             n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset
         )
         name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
-        out.extend(recording_segments(rec, which, synthetic=True, name=name))
+        for seg in recording_segments(rec, which, synthetic=True, name=name):
+            seg.points = A.quantise_x(seg.points, cfg.quantise_x)  # like the real recordings' 1 cm steps
+            out.append(seg)
         frames -= n
         k += 1
     return out
@@ -174,12 +178,12 @@ def load_real(cfg: DataConfig, which: str = "tracking") -> dict[str, list[Segmen
         return {}
     excluded = {e for e in cfg.exclude.split(",") if e}
     out = {}
-    for path in find_recordings([cfg.real]):
+    for path in find_recordings([resolve_data(cfg.real)]):
         if path.name in excluded:
             continue
         rec = ltgad.read_recording(str(path))
         out[path.name] = recording_segments(rec, which, name=path.name)
-    unknown = excluded - {p.name for p in find_recordings([cfg.real])}
+    unknown = excluded - {p.name for p in find_recordings([resolve_data(cfg.real)])}
     if unknown:
         raise ValueError(f"data.exclude names unknown recordings: {sorted(unknown)}")
     return out
@@ -215,9 +219,16 @@ def augment(
     return np.asarray(shifted_points, np.float32), centers, gait, np.stack([rows, cols], 1)
 
 
-def random_shifts(n: int, rng: np.random.Generator, cfg: DataConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Per-frame pixel shifts: with probability shift_p uniform in [-max_shift, max_shift]^2, else none."""
+def random_shifts(centers: np.ndarray, rng: np.random.Generator, cfg: DataConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Per-frame pixel shifts of (F, 4) centres: with probability shift_p, uniform in [-max_shift, max_shift]^2
+    (`shift_mode="fixed"`) or over every shift keeping the legs inside the box (`"box"`); else none."""
+    n = len(centers)
     on = rng.random(n) < cfg.shift_p
+    if cfg.shift_mode == "box":
+        rows, cols = A.box_shifts(centers, rng, cfg.shift_margin)
+        return rows * on, cols * on
+    if cfg.shift_mode != "fixed":
+        raise ValueError(f"data.shift_mode must be fixed or box, got {cfg.shift_mode!r}")
     rows = rng.integers(-cfg.max_shift, cfg.max_shift + 1, n) * on
     cols = rng.integers(-cfg.max_shift, cfg.max_shift + 1, n) * on
     return rows, cols
@@ -269,21 +280,14 @@ class FramePool:
         return len(self.centers)
 
     def sample(self, n: int, rng: np.random.Generator, cfg: DataConfig) -> tuple[np.ndarray, np.ndarray]:
-        """`n` random frames, augmented (mirror + shift)."""
+        """`n` random frames, augmented (mirror, shift, then `augment.perturb`)."""
         idx = rng.integers(0, len(self), n)
-        rows, cols = random_shifts(n, rng, cfg)
-        ones = np.ones(n, bool)
-        pts, cen, _, _ = augment(
-            self.points[idx],
-            self.centers[idx],
-            np.zeros(n, np.uint8),
-            ones,
-            rng.random(n) < cfg.mirror_p,
-            rows,
-            cols,
-            cfg.shift_margin,
-        )
-        return pts, cen
+        ones, zeros, codes = np.ones(n, bool), np.zeros(n, np.int64), np.zeros(n, np.uint8)
+        mirror = rng.random(n) < cfg.mirror_p
+        pts, cen, _, _ = augment(self.points[idx], self.centers[idx], codes, ones, mirror, zeros, zeros, 0.0)
+        rows, cols = random_shifts(cen, rng, cfg)
+        pts, cen, _, _ = augment(pts, cen, codes, ones, ~ones, rows, cols, cfg.shift_margin)
+        return A.perturb(pts, cen, ones, rng, cfg)
 
 
 def frame_batch(pools: list[tuple[FramePool, float]], n: int, rng: np.random.Generator, cfg: DataConfig) -> Batch:
@@ -324,7 +328,12 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
         return seg
     mirror = variant == 1 or rng.random() < cfg.mirror_p
     rows = cols = 0
-    if variant >= 2:
+    if variant >= 2 and cfg.shift_mode == "box":
+        c = seg.centers[seg.labelled]
+        if mirror:
+            c = np.asarray(ltgad.mirror(np.full((len(c), 1, 2), np.nan, np.float32), c, seg.gait[seg.labelled])[1])
+        rows, cols = A.segment_box_shift(c, rng, cfg.shift_margin)
+    elif variant >= 2:
         for _ in range(20):
             r, c = rng.integers(-cfg.max_shift, cfg.max_shift + 1, 2)
             ok = ltgad.shift_keeps_inside(
@@ -348,5 +357,7 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
         np.full(n, cols),
         cfg.shift_margin,
     )
+    if variant >= 2:
+        pts, cen = A.perturb(pts, cen, seg.labelled, rng, cfg, per_frame=False)
     hidden = None if seg.hidden is None else (seg.hidden[:, ::-1].copy() if mirror else seg.hidden)
     return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic)

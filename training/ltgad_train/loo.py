@@ -1,8 +1,12 @@
-"""Leave-one-recording-out: train on all real recordings but one (plus synthetic), test on that one.
+"""Leave-one-out over the real recordings: by recording (LOO) or by subject (LOSO).
 
-Writes ``<out>/<recording>/`` (the fold's run and its ``result.json``),
-``<out>/loo.json`` and ``<out>/loo.md`` (the per-recording table next to the
-thesis's). Folds run one after another (one training at a time on 2 cores);
+A fold trains on every real recording outside it (plus synthetic walks) and
+tests on the fold's recordings: one recording (``by="recording"``), or every
+recording of one subject (``by="subject"``; the subject is the number in
+``p<subject>_<n>.a``), so the tested patient is in no training frame.
+Writes ``<out>/<fold>/`` (the fold's run and its ``result.json``, with
+per-recording rows), ``<out>/loo.json`` and ``<out>/loo.md`` (the per-fold
+table). Folds run one after another (one training at a time on 2 cores);
 ``--resume`` skips finished folds and resumes an interrupted one.
 """
 
@@ -11,6 +15,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -18,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import data as D
-from .config import RunConfig
+from .config import RunConfig, resolve_data
 from .evaluate import TorchRunner, evaluate, load_recordings
 from .model import load_checkpoint
 from .train import run
@@ -70,15 +75,39 @@ def markdown(results: dict[str, dict], mean: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False) -> dict:
-    """Run (or resume) the folds; returns {"folds": {name: report}, "mean": ..., "minutes": ...}."""
+def subject_of(recording: str) -> str:
+    """The subject of a recording named ``p<subject>_<n>...`` as ``s<subject>`` (``p11_3.a`` -> ``s11``)."""
+    m = re.fullmatch(r"p(\d+)_\d+.*", recording)
+    if not m:
+        raise ValueError(f"recording {recording!r}: name is not p<subject>_<n>..., cannot group by subject")
+    return f"s{int(m.group(1))}"
+
+
+def fold_groups(recordings: list[str], by: str) -> dict[str, list[str]]:
+    """Fold name -> the recordings it tests: one per recording, or one per subject (``by="subject"``)."""
+    if by == "recording":
+        return {r: [r] for r in recordings}
+    if by != "subject":
+        raise ValueError(f"--by must be recording or subject, got {by!r}")
+    groups: dict[str, list[str]] = {}
+    for r in recordings:
+        groups.setdefault(subject_of(r), []).append(r)
+    return dict(sorted(groups.items(), key=lambda kv: int(kv[0][1:])))
+
+
+def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False, by: str = "recording") -> dict:
+    """Run (or resume) the folds; returns {"folds": {name: report}, "mean": ..., "minutes": ..., "by": by}.
+
+    `folds` names the folds to run (recordings, or subjects ``s11`` with ``by="subject"``); empty = all.
+    """
     out = Path(cfg.out)
-    recordings = D.find_recordings([cfg.data.real])
-    names = folds or [p.name for p in recordings]
+    recordings = D.find_recordings([resolve_data(cfg.data.real)])
     paths = {p.name: p for p in recordings}
-    unknown = [n for n in names if n not in paths]
+    groups = fold_groups(sorted(paths), by)
+    names = folds or list(groups)
+    unknown = [n for n in names if n not in groups]
     if unknown:
-        raise ValueError(f"unknown folds {unknown}; recordings: {sorted(paths)}")
+        raise ValueError(f"unknown folds {unknown}; folds: {list(groups)}")
     results: dict[str, dict] = {}
     t0 = time.monotonic()
     for name in names:
@@ -88,16 +117,18 @@ def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False) -> dict:
             continue
         t = time.monotonic()
         fold = copy.deepcopy(cfg)
-        fold.data.exclude = ",".join(e for e in [cfg.data.exclude, name] if e)
+        fold.data.exclude = ",".join(e for e in [cfg.data.exclude, *groups[name]] if e)
         fold.out = str(out / name)
         bundle, _, _ = load_checkpoint(run(fold, resume=resume))
-        report, _ = evaluate(TorchRunner(bundle), load_recordings([str(paths[name])]))
+        tested = load_recordings([str(paths[r]) for r in groups[name]])
+        report, _ = evaluate(TorchRunner(bundle), tested, per_recording=len(tested) > 1)
+        report["recordings"] = groups[name]
         report["minutes"] = round((time.monotonic() - t) / 60, 2)
         result_path.write_text(json.dumps(report, indent=2))
         results[name] = report
         print(f"[loo] {name}: {json.dumps(report['tracking'])} gait {json.dumps(report['gait'])}", file=sys.stderr)
     mean = summarise(results)
-    report = {"folds": results, "mean": mean, "minutes": round((time.monotonic() - t0) / 60, 2)}
+    report = {"by": by, "folds": results, "mean": mean, "minutes": round((time.monotonic() - t0) / 60, 2)}
     (out / "loo.json").write_text(json.dumps(report, indent=2))
     (out / "loo.md").write_text(markdown(results, mean))
     return report

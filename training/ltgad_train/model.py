@@ -38,27 +38,49 @@ class CNN(nn.Module):
     def __init__(self, cfg: CNNConfig) -> None:
         super().__init__()
         f = cfg.filters
-        self.features = nn.Sequential(
-            *_conv_block(1, f, 7, stride=2),  # (N, f, 53, 53)
-            *_conv_block(f, f, 3, padding=2),  # (N, f, 55, 55)
-            nn.MaxPool2d(2),  # (N, f, 27, 27)
-            *_conv_block(f, f, 3, padding=1),  # (N, f, 27, 27)
-            *_conv_block(f, f, 3),  # (N, f, 25, 25)
-            *_conv_block(f, f, 3),  # (N, f, 23, 23)
-            nn.MaxPool2d(2),  # (N, f, 11, 11)
-            *_conv_block(f, f, 3),  # (N, f, 9, 9)
-            *_conv_block(f, f, 3),  # (N, f, 7, 7)
-        )
+        if cfg.head == "conv":
+            # the same seven convs, "same"-padded, with a third max-pool: feature (i, j) is centred on grid
+            # cell (i, j) (stride 16 px, receptive field 81 px), so one per-cell head fits every cell
+            self.features = nn.Sequential(
+                *_conv_block(1, f, 7, stride=2, padding=3),  # (N, f, 56, 56)
+                *_conv_block(f, f, 3, padding=1),  # (N, f, 56, 56)
+                nn.MaxPool2d(2),  # (N, f, 28, 28)
+                *_conv_block(f, f, 3, padding=1),
+                *_conv_block(f, f, 3, padding=1),
+                *_conv_block(f, f, 3, padding=1),  # (N, f, 28, 28)
+                nn.MaxPool2d(2),  # (N, f, 14, 14)
+                *_conv_block(f, f, 3, padding=1),
+                *_conv_block(f, f, 3, padding=1),  # (N, f, 14, 14)
+                nn.MaxPool2d(2),  # (N, f, 7, 7)
+            )
+        else:  # the thesis's layout: its 7 x 7 features are not aligned with the grid cells
+            self.features = nn.Sequential(
+                *_conv_block(1, f, 7, stride=2),  # (N, f, 53, 53)
+                *_conv_block(f, f, 3, padding=2),  # (N, f, 55, 55)
+                nn.MaxPool2d(2),  # (N, f, 27, 27)
+                *_conv_block(f, f, 3, padding=1),  # (N, f, 27, 27)
+                *_conv_block(f, f, 3),  # (N, f, 25, 25)
+                *_conv_block(f, f, 3),  # (N, f, 23, 23)
+                nn.MaxPool2d(2),  # (N, f, 11, 11)
+                *_conv_block(f, f, 3),  # (N, f, 9, 9)
+                *_conv_block(f, f, 3),  # (N, f, 7, 7)
+            )
         if cfg.out_activation not in ("relu", "none"):
             raise ValueError(f"cnn.out_activation must be relu or none, got {cfg.out_activation!r}")
-        self.head = nn.Sequential(
-            nn.Flatten(),  # (N, f * 49)
-            nn.Linear(f * 49, cfg.hidden),
-            nn.Dropout(cfg.dropout),
-            nn.ReLU(),
-            nn.Linear(cfg.hidden, GRID_VALUES),
-            nn.ReLU() if cfg.out_activation == "relu" else nn.Identity(),
-        )
+        out = nn.ReLU() if cfg.out_activation == "relu" else nn.Identity()
+        if cfg.head == "fc":
+            self.head: nn.Module = nn.Sequential(
+                nn.Flatten(),  # (N, f * 49)
+                nn.Linear(f * 49, cfg.hidden),
+                nn.Dropout(cfg.dropout),
+                nn.ReLU(),
+                nn.Linear(cfg.hidden, GRID_VALUES),
+                out,
+            )
+        elif cfg.head == "conv":
+            self.head = ConvHead(f, cfg.head_hidden, out)
+        else:
+            raise ValueError(f"cnn.head must be fc or conv, got {cfg.head!r}")
 
     def forward(self, raster: torch.Tensor) -> torch.Tensor:
         return self.head(self.features(raster))
@@ -78,6 +100,26 @@ class CNN(nn.Module):
                 i += 1
         self.features = nn.Sequential(*folded)
         return self
+
+
+class ConvHead(nn.Module):
+    """Per-cell head: the same small network at each of the 7x7 cells (translation-equivariant).
+
+    Each cell sees its own features and the global max over all cells (which
+    does not depend on where the legs are), through two 1x1 convolutions, and
+    emits its 6 values; output (N, 294) in the grid layout [row, col, leg, k].
+    """
+
+    def __init__(self, filters: int, hidden: int, out: nn.Module) -> None:
+        super().__init__()
+        self.net = nn.Sequential(
+            nn.Conv2d(2 * filters, hidden, 1), nn.ReLU(), nn.Conv2d(hidden, GRID_VALUES // 49, 1), out
+        )
+
+    def forward(self, features: torch.Tensor) -> torch.Tensor:
+        glob = features.amax(dim=(2, 3), keepdim=True).expand_as(features)  # (N, f, 7, 7)
+        y = self.net(torch.cat([features, glob], 1))  # (N, 6, 7, 7)
+        return y.permute(0, 2, 3, 1).flatten(1)  # (N, 294) in (row, col, value) order
 
 
 def _rnn(cell: str, inputs: int, hidden: int, layers: int, dropout: float, bidirectional: bool) -> nn.RNNBase:
@@ -155,19 +197,29 @@ class GaitNet(nn.Module):
         super().__init__()
         if not cfg.head and (cfg.hidden != GAIT_CLASSES or cfg.bidirectional):
             raise ValueError("gait.head=false needs gait.hidden=4 and a unidirectional model (thesis layout)")
-        self.rnn = _rnn(cfg.cell, 4, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
+        if cfg.inputs not in ("absolute", "relative"):
+            raise ValueError(f"gait.inputs must be absolute or relative, got {cfg.inputs!r}")
+        self.relative = cfg.inputs == "relative"
+        n_in = 2 if self.relative else 4
+        self.rnn = _rnn(cfg.cell, n_in, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
         width = cfg.hidden * (2 if cfg.bidirectional else 1)
         self.head = nn.Linear(width, GAIT_CLASSES) if cfg.head else nn.Identity()
-        self.register_buffer("mean", torch.zeros(4))
-        self.register_buffer("std", torch.ones(4))
+        self.register_buffer("mean", torch.zeros(n_in))
+        self.register_buffer("std", torch.ones(n_in))
+
+    def features(self, centers: torch.Tensor) -> torch.Tensor:
+        """The network's inputs before normalisation: the centres, or (x_l - x_r, y_l - y_r) if relative."""
+        if not self.relative:
+            return centers
+        return centers[..., 2:4] - centers[..., 0:2]
 
     def set_normalisation(self, mean: torch.Tensor, std: torch.Tensor) -> None:
-        """Fix the input normalisation (per coordinate mean and std, metres)."""
+        """Fix the input normalisation (per feature mean and std of `features`, metres)."""
         self.mean.copy_(mean)
         self.std.copy_(std.clamp_min(1e-3))
 
     def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
-        x = (centers - self.mean) / self.std  # (B, T, 4)
+        x = (self.features(centers) - self.mean) / self.std  # (B, T, 4 or 2)
         y, state = _run(self.rnn, x, state)  # (B, T, hidden * directions)
         return self.head(y), state
 

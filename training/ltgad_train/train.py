@@ -1,11 +1,12 @@
-"""Staged, time-budgeted training: CNN, then the tracker on the frozen CNN, then gait.
+"""Staged training: CNN, then the tracker on the frozen CNN, then gait.
 
-Each stage trains for its wall-clock budget (or step limit), validates every
+Each stage trains for its step count (`max_steps`; an optional wall-clock
+limit `budget_minutes` stops it earlier), validates every
 ``eval_every`` steps, keeps the best-validation weights and checkpoints
 ``<stage>_last.pt`` (resumable) and ``<stage>.pt`` (best, final). The learning
 rate is multiplied by 0.1 at the progress fractions ``decay_at`` (progress =
-the larger of spent budget and spent steps), the thesis's step schedule
-compressed into the budget.
+the larger of spent steps and spent time limit), the thesis's step schedule
+compressed into the stage.
 """
 
 from __future__ import annotations
@@ -72,16 +73,16 @@ def fit(
         rng.bit_generator.state = ckpt["rng"]
         torch.set_rng_state(ckpt["torch_rng"])
         print(f"[{name}] resumed at step {step}, {elapsed / 60:.1f} min spent", file=sys.stderr)
-    budget = stage.budget_minutes * 60.0
+    budget = stage.budget_minutes * 60.0  # 0 = no time limit
     bar = tqdm(
-        total=int(budget), desc=name, unit="s", initial=int(elapsed), mininterval=2 if sys.stderr.isatty() else 30
+        total=stage.max_steps, desc=name, unit="step", initial=step, mininterval=2 if sys.stderr.isatty() else 30
     )
     t0 = time.monotonic() - elapsed
     losses: list[float] = []
     evaluated = history[-1]["step"] if history else -1
     while True:
         elapsed = time.monotonic() - t0
-        progress = max(elapsed / budget, step / stage.max_steps)
+        progress = max(elapsed / budget if budget > 0 else 0.0, step / stage.max_steps)
         done = progress >= 1.0
         if step > evaluated and (step % stage.eval_every == 0 or done):  # step 0: the starting point counts too
             evaluated = step
@@ -130,7 +131,7 @@ def fit(
         opt.step()
         losses.append(parts["loss"])
         step += 1
-        bar.update(int(time.monotonic() - t0) - bar.n)
+        bar.update(1)
     bar.close()
     bundle.load_state_dict(best_state)
     summary = {
@@ -376,7 +377,8 @@ def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bo
     w = np.array([mix[k] for k in train_keys])
     ann = np.concatenate([s.centers[s.gait > 0] for k in train_keys for s in seqs[k] if not s.synthetic])
     ann = ann if len(ann) else np.concatenate([s.centers for s in seqs[train_keys[0]]])
-    bundle.gait.set_normalisation(torch.from_numpy(ann.mean(0)), torch.from_numpy(ann.std(0)))
+    feats = bundle.gait.features(torch.from_numpy(ann))
+    bundle.gait.set_normalisation(feats.mean(0), feats.std(0))
     labels = np.concatenate([D.gait_classes(s.gait[s.gait > 0]) for k in train_keys for s in seqs[k]])
     weights = class_weights(torch.from_numpy(labels))
     st = cfg.train_gait

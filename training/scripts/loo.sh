@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
-# Leave-one-recording-out over the real recordings (train on six + synthetic, test on the seventh),
-# every fold starting from the synthetic pretraining of train_shipped.sh (runs/pretrain2/cnn.pt, which
-# has seen no real recording). Writes runs/loo/loo.json and runs/loo/loo.md; rerunning resumes.
+# Leave-one-recording-out (7 folds; the thesis's protocol, optimistic: a fold's subject is usually in its
+# training data) with the shipped recipe and budget (recipe.sh). Writes runs/loo/loo.json and
+# runs/loo/loo.md; rerunning resumes. `--folds p1_2.a,p11_2.a` runs some folds only.
 #
-#   training/scripts/loo.sh [DATA_DIR] [CNN_MINUTES] [TRACKER_MINUTES] [GAIT_MINUTES]
+#   training/scripts/loo.sh [DATA_DIR] [--folds ...] [--set overrides...]   (default ../shared/data/ltgad-real)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-DATA=${1:-/work/shared/data/ltgad-real}
+source training/scripts/recipe.sh
+DATA=${1:-../shared/data/ltgad-real}
+shift || true
 PY=${PY:-.venv/bin/python}
 RUNS=${RUNS:-runs}
-$PY -m ltgad_train loo --resume --out "$RUNS/loo" \
-    --set data.real="$DATA" init_cnn="$RUNS/pretrain2/cnn.pt" train_cnn.lr=5e-4 \
-    cnn.out_activation=none tracker.residual=true \
-    train_cnn.budget_minutes="${2:-2.5}" train_tracker.budget_minutes="${3:-1}" train_gait.budget_minutes="${4:-0.5}" \
-    train_cnn.eval_every=150 tracker_variants=2 tracker_synthetic_frames=6000 data.synthetic_val_frames=1000
+$PY -m ltgad_train train --resume --out "$RUNS/pretrain" --set "${RECIPE[@]}" "${PRETRAIN[@]}"
+$PY -m ltgad_train loo --by recording --resume --out "$RUNS/loo" "$@" \
+    --set "${RECIPE[@]}" "${STAGED[@]}" data.real="$DATA" init_cnn="$RUNS/pretrain/cnn.pt"

@@ -1,0 +1,150 @@
+"""Augmentations for unseen patients, the translation-equivariant head, relative gait inputs, LOSO folds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import ltgad
+import numpy as np
+import pytest
+import torch
+from conftest import tiny_config
+
+from ltgad_train import augment as A
+from ltgad_train import data as D
+from ltgad_train.config import REPO_ROOT, CNNConfig, GaitConfig, resolve_data
+from ltgad_train.loo import fold_groups, subject_of
+from ltgad_train.model import CNN, GaitNet
+
+BOX = tuple(ltgad.DEFAULT_BOX)
+
+
+def _inside(centers: np.ndarray, rows: np.ndarray, cols: np.ndarray, margin: float) -> np.ndarray:
+    return np.asarray(ltgad.shift_keeps_inside(centers, rows, cols, box=BOX, size=112, margin=margin))
+
+
+def test_box_shifts_reach_the_box_edges_and_stay_inside(rng: np.random.Generator) -> None:
+    centers = np.tile([[-0.1, 0.6, 0.1, 0.8]], (4000, 1))
+    rows, cols = A.box_shifts(centers, rng, 0.05)
+    assert _inside(centers, rows, cols, 0.05).all()
+    # the extremes drawn are within 2 px of the largest shifts the binding accepts
+    for axis, values in (("rows", rows), ("cols", cols)):
+        lo, hi = int(values.min()), int(values.max())
+        r = np.array([lo - 2, hi + 2]) if axis == "rows" else np.zeros(2, np.int64)
+        c = np.array([lo - 2, hi + 2]) if axis == "cols" else np.zeros(2, np.int64)
+        assert not _inside(centers[:2], r, c, 0.05).any(), axis
+    assert cols.min() < -30 and cols.max() > 30  # the legs reach x = -0.45 and 0.45 (fixed shifts: +-15 px)
+
+
+def test_segment_shift_keeps_every_frame_inside(rng: np.random.Generator) -> None:
+    centers = np.array([[-0.3, 0.4, -0.1, 0.5], [0.0, 0.9, 0.2, 1.0]])
+    for _ in range(50):
+        r, c = A.segment_box_shift(centers, rng, 0.05)
+        assert _inside(centers, np.full(2, r), np.full(2, c), 0.05).all()
+
+
+def test_rotation_and_scale_are_exact() -> None:
+    points = np.array([[[0.1, 0.5], [np.nan, np.nan]]], np.float32)
+    centers = np.array([[-0.1, 0.5, 0.1, 0.7]], np.float32)
+    p, c = A.rotate_scale(points, centers, np.array([np.pi / 2]), np.array([1.0]))
+    np.testing.assert_allclose(p[0, 0], [-0.5, 0.1], atol=1e-6)  # (x, y) -> (-y, x)
+    np.testing.assert_allclose(c[0], [-0.5, -0.1, -0.7, 0.1], atol=1e-6)
+    assert np.isnan(p[0, 1]).all()
+    p, c = A.rotate_scale(points, centers, np.zeros(1), np.array([2.0]))
+    np.testing.assert_allclose(c[0], [-0.2, 0.4, 0.2, 0.8], atol=1e-6)  # about the midpoint (0, 0.6)
+    np.testing.assert_allclose(p[0, 0], [0.2, 0.4], atol=1e-6)
+
+
+def test_crop_cuts_partial_legs_and_spares_hidden_ones(rng: np.random.Generator) -> None:
+    cfg = tiny_config().data
+    cfg.crop_p = 1.0
+    # right leg straddles the crop's x = -0.25 edge; the left leg is inside
+    right = [[-0.30, 0.60], [-0.27, 0.58], [-0.24, 0.58], [-0.21, 0.60]]
+    left = [[0.00, 0.60], [0.03, 0.58], [0.06, 0.60]]
+    points = np.array([right + left], np.float32)
+    centers = np.array([[-0.255, 0.62, 0.03, 0.62]], np.float32)
+    p, _ = A.perturb(points, centers, np.ones(1, bool), rng, cfg)
+    np.testing.assert_array_equal(np.isnan(p[0, :, 0]), [True, True, False, False, False, False, False])
+    # moved fully outside the crop, the leg would vanish: the frame keeps its points
+    far = points.copy()
+    far[0, :4, 0] -= 0.1
+    p, _ = A.perturb(far, centers - np.array([0.1, 0, 0, 0], np.float32), np.ones(1, bool), rng, cfg)
+    np.testing.assert_array_equal(p, far)
+
+
+def test_quantised_simulation_matches_the_recordings_steps() -> None:
+    cfg = tiny_config().data
+    cfg.quantise_x = 0.01
+    seg = D.simulate(150, 21, False, cfg)[0]
+    x = seg.points[..., 0][~np.isnan(seg.points[..., 0])]
+    np.testing.assert_allclose(x * 100, np.round(x * 100), atol=1e-4)
+    cfg.quantise_x = 0.0
+    raw = D.simulate(150, 21, False, cfg)[0].points[..., 0]
+    assert np.abs(raw * 100 - np.round(raw * 100))[~np.isnan(raw)].max() > 0.1
+
+
+def test_conv_head_is_translation_equivariant() -> None:
+    torch.manual_seed(0)
+    x = torch.zeros(2, 1, 112, 112)
+    x[0, 0, 40:46, 40:46] = 1
+    x[1, 0, 56:62, 56:62] = 1  # one cell (16 px) further down and right
+    for head, equivariant in (("conv", True), ("fc", False)):
+        net = CNN(CNNConfig(filters=8, head=head, out_activation="none")).eval()
+        with torch.no_grad():
+            g = net(x).reshape(2, 7, 7, 6)
+        diff = float((g[0, :6, :6] - g[1, 1:, 1:]).abs().max() / g.abs().max())
+        assert (diff < 0.05) == equivariant, (head, diff)
+
+
+def test_relative_gait_ignores_where_the_patient_walks() -> None:
+    torch.manual_seed(0)
+    net = GaitNet(GaitConfig(hidden=8, inputs="relative")).eval()
+    centers = torch.rand(1, 30, 4)
+    moved = centers + torch.tensor([0.2, -0.1, 0.2, -0.1])  # the whole walk 20 cm to the left, 10 cm closer
+    with torch.no_grad():
+        torch.testing.assert_close(net(moved)[0], net(centers)[0])
+        absolute = GaitNet(GaitConfig(hidden=8)).eval()
+        assert float((absolute(moved)[0] - absolute(centers)[0]).abs().max()) > 1e-3
+    np.testing.assert_allclose(net.features(torch.tensor([[1.0, 2.0, 4.0, 7.0]])).numpy(), [[3.0, 5.0]])
+
+
+def test_subject_folds_hold_out_every_recording_of_a_subject() -> None:
+    names = ["p11_2.a", "p11_3.a", "p17_2.a", "p17_3.a", "p18_2.a", "p18_3.a", "p1_2.a"]
+    assert fold_groups(names, "subject") == {
+        "s1": ["p1_2.a"],
+        "s11": ["p11_2.a", "p11_3.a"],
+        "s17": ["p17_2.a", "p17_3.a"],
+        "s18": ["p18_2.a", "p18_3.a"],
+    }
+    assert fold_groups(names[:2], "recording") == {"p11_2.a": ["p11_2.a"], "p11_3.a": ["p11_3.a"]}
+    assert subject_of("p3_10.a") == "s3"
+    with pytest.raises(ValueError, match="p<subject>"):
+        subject_of("walk.a")
+
+
+def test_relative_data_paths_resolve_against_the_repository() -> None:
+    assert (REPO_ROOT / "training" / "ltgad_train" / "config.py").is_file()
+    assert resolve_data("../shared/data/x") == str((REPO_ROOT.parent / "shared" / "data" / "x").resolve())
+    assert resolve_data("/abs/path") == "/abs/path" and resolve_data("") == ""
+    assert Path(resolve_data(tiny_config().data.real or "x")).is_absolute()
+
+
+def test_error_breakdown_counts_every_leg_once(segments: list[D.Segment], tmp_path: Path) -> None:
+    from ltgad_train.analysis import breakdown, leg_table, worst_frames
+    from ltgad_train.evaluate import SegmentResult
+
+    offset = np.array([0.03, 0.0, 0.0, -0.04], np.float32)  # right leg 3 cm off, left leg 4 cm off
+    results = [SegmentResult(s, s.centers + offset, np.zeros(len(s), np.int64)) for s in segments]
+    table = leg_table(results)
+    legs = 2 * sum(int(s.labelled.sum()) for s in segments)
+    np.testing.assert_allclose(np.sort(np.unique(table["error_cm"].round(4))), [3.0, 4.0])
+    report = breakdown(table)
+    for factor in report.values():
+        assert sum(b["legs"] for b in factor.values()) == legs
+    for code, name in enumerate(("unlabelled", "LDS", "LS/RW", "RDS", "RS/LW")):
+        want = 2 * sum(int(((s.gait == code) & s.labelled).sum()) for s in segments)
+        assert report["gait"][name]["legs"] == want
+        if want:
+            assert report["gait"][name]["mean_cm"] == pytest.approx(3.5, abs=1e-4)
+    worst_frames(results, table, tmp_path / "w.png", "test")
+    assert (tmp_path / "w.png").stat().st_size > 1000
