@@ -4,7 +4,9 @@
 mod cli;
 mod commands;
 mod logger;
+mod models_args;
 mod scene;
+mod status;
 
 use clap::Parser;
 

@@ -1,13 +1,19 @@
-//! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or, with
-//! none named, from a built-in simulated sensor watching a simulated user walk), turns each scan
-//! into walker-frame points and the occupancy raster, and reports what it sees. Survives unplugged
-//! cables and stalls (the driver's supervisor reconnects), marking each gap as a discontinuity.
+//! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or,
+//! with `--simulate` or no sensor named, from a built-in simulated sensor watching a simulated
+//! user walk), runs every scan through the inference pipeline (legs, velocities, occlusion, gait
+//! phase) and reports a status line per second or one JSON object per scan. Survives unplugged
+//! cables and stalls (the driver's supervisor reconnects); every gap resets the recurrent state
+//! and starts a new segment.
 
+use crate::models_args::ModelArgs;
 use crate::scene::{range_source, Scene};
+use crate::status;
 use anyhow::Context;
-use geom::{Mounting, Raster, ScanGeometry};
+use geom::{Mounting, ScanGeometry};
 use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
+use infer::{Pipeline, PipelineConfig, ScanInput};
 use scip::{Endpoint, Event, Model, Supervisor, SupervisorConfig};
+use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -22,10 +28,18 @@ pub struct Args {
     /// Sensor on TCP (`HOST[:PORT]`, port 10940 by default).
     #[arg(long, value_name = "HOST[:PORT]", group = "transport")]
     pub tcp: Option<String>,
+    /// The built-in simulated walker sensor (also the default when no sensor is named).
+    #[arg(long, group = "transport")]
+    pub simulate: bool,
     /// Stop after N scans (default: run until interrupted).
     #[arg(long, value_name = "N")]
     pub scans: Option<u64>,
-    /// Model of the built-in simulated sensor used when no sensor is named.
+    /// Stop after S seconds (default: run until interrupted).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub models: ModelArgs,
+    /// Model of the built-in simulated sensor.
     #[arg(long, value_name = "NAME", default_value = "UBG-04LX-F01")]
     pub sim_model: Model,
     /// Seed of the simulated walk.
@@ -72,25 +86,40 @@ fn start_simulated(args: &Args) -> anyhow::Result<(Endpoint, SimThread)> {
     Ok((endpoint, server.spawn(sensor)))
 }
 
+/// The sensor named on the command line, if any.
+fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
+    let (addr, prefixed) = match (&args.serial, &args.tcp) {
+        (Some(path), _) => (path, path.clone()),
+        (None, Some(addr)) => (addr, format!("tcp://{addr}")),
+        (None, None) => return Ok(None),
+    };
+    let endpoint = prefixed
+        .parse()
+        .with_context(|| format!("sensor address {addr:?}"))?;
+    Ok(Some(endpoint))
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let named = args.serial.as_deref().or(args.tcp.as_deref());
-    let (endpoint, simulator) = match named {
-        Some(addr) => {
-            let prefixed = if args.tcp.is_some() {
-                format!("tcp://{addr}")
-            } else {
-                addr.to_string()
-            };
-            let endpoint: Endpoint = prefixed
-                .parse()
-                .with_context(|| format!("sensor address {addr:?}"))?;
-            (endpoint, None)
-        }
+    let models = args.models.load()?;
+    let mounting = Mounting {
+        upside_down: args.upside_down,
+        yaw: args.yaw_deg.to_radians(),
+        offset: [0.0, 0.0],
+    };
+    let mut pipeline = Pipeline::new(
+        models,
+        PipelineConfig {
+            mounting,
+            ..PipelineConfig::default()
+        },
+    )?;
+    let (endpoint, simulator) = match named_endpoint(&args)? {
+        Some(endpoint) => (endpoint, None),
         None => {
             let (endpoint, thread) = start_simulated(&args)?;
             eprintln!(
-                "no sensor named: simulated {} with a walking user at {endpoint}",
+                "simulated {} with a walking user at {endpoint}",
                 args.sim_model.name()
             );
             (endpoint, Some(thread))
@@ -101,26 +130,41 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
         .context("cannot install the signal handler")?;
 
-    let mounting = Mounting {
-        upside_down: args.upside_down,
-        yaw: args.yaw_deg.to_radians(),
-        offset: [0.0, 0.0],
-    };
-    let raster = Raster::default();
     let connect_endpoint = endpoint.clone();
     let mut reader = Supervisor::new(
         move || connect_endpoint.open(Duration::from_millis(200)),
         SupervisorConfig::default(),
     );
-    let mut pipeline = Pipeline::new(raster, mounting, args.format);
-    while !stop.load(Ordering::SeqCst) && args.scans.is_none_or(|n| pipeline.scans < n) {
+    let window = status::shared();
+    let printer_stop = Arc::new(AtomicBool::new(false));
+    let printer = (args.format == Format::Text).then(|| {
+        status::spawn_printer(
+            window.clone(),
+            reader.counters().clone(),
+            printer_stop.clone(),
+        )
+    });
+    let started = Instant::now();
+    let deadline = args
+        .duration
+        .map(|s| started + Duration::from_secs_f64(s.max(0.0)));
+    let mut out = Output::new(args.format);
+    let mut summary = Summary::default();
+    let mut geometry: Option<ScanGeometry> = None;
+    while !stop.load(Ordering::SeqCst)
+        && args.scans.is_none_or(|n| summary.scans < n)
+        && deadline.is_none_or(|d| Instant::now() < d)
+    {
         match reader.next_event() {
             Event::Connected {
                 parameters,
                 version,
                 reconnected,
             } => {
-                pipeline.geometry = Some(ScanGeometry::from(parameters));
+                geometry = Some(ScanGeometry::from(parameters));
+                if reconnected {
+                    pipeline.reset();
+                }
                 let what = if reconnected {
                     "reconnected to"
                 } else {
@@ -131,12 +175,39 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     parameters.model, version.serial
                 );
             }
-            Event::Scan(scan) => pipeline.scan(scan),
+            Event::Scan(scan) => {
+                let Some(geometry) = geometry.as_ref() else {
+                    continue;
+                };
+                let input = ScanInput {
+                    ranges_mm: &scan.ranges,
+                    first_step: u32::from(scan.range.start),
+                    last_step: u32::from(scan.range.end),
+                    cluster: u32::from(scan.range.cluster),
+                    sensor_time_ms: scan.sensor_time_ms,
+                    host_time_ns: scan.host_time_ns,
+                };
+                match pipeline.push_scan(geometry, &input) {
+                    Ok(frame) => {
+                        summary.scan(frame.latency_us);
+                        window.lock().expect("status window").scan(frame);
+                        out.frame(frame)?;
+                    }
+                    Err(err) => {
+                        summary.rejected += 1;
+                        window.lock().expect("status window").rejected += 1;
+                        if summary.rejected <= 10 {
+                            eprintln!("scan skipped: {err}");
+                        }
+                    }
+                }
+            }
             Event::Discontinuity(gap) => {
-                pipeline.discontinuities += 1;
+                pipeline.reset();
                 eprintln!(
-                    "gap in the scan stream ({}); tracking state reset",
-                    gap.error
+                    "gap in the scan stream ({}); tracking state reset, segment {}",
+                    gap.error,
+                    pipeline.segment()
                 );
             }
             Event::Retrying {
@@ -148,100 +219,86 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         }
     }
+    printer_stop.store(true, Ordering::SeqCst);
+    if let Some(p) = printer {
+        let _ = p.join();
+    }
     let stats = reader.stats();
     drop(reader);
     if let Some(thread) = simulator {
         thread.stop().context("simulated sensor")?;
     }
+    let (p50, p99) = (summary.percentile_ms(50.0), summary.percentile_ms(99.0));
     eprintln!(
-        "{} scans, {} discontinuities; checksum errors {}, timeouts {}, reconnects {}",
-        pipeline.scans,
-        pipeline.discontinuities,
+        "{} scans in {:.1} s, {} segments, {} discontinuities; latency p50 {:.2} ms p99 {:.2} ms; \
+         corrupted {} (checksum {}, rejected {}), timeouts {}, reconnects {}",
+        summary.scans,
+        started.elapsed().as_secs_f64(),
+        pipeline.segment() + 1,
+        stats.discontinuities,
+        p50,
+        p99,
+        stats.checksum_errors + stats.bad_replies + summary.rejected,
         stats.checksum_errors,
+        summary.rejected,
         stats.timeouts,
         stats.reconnects
     );
     Ok(())
 }
 
-/// Per-scan work: points, raster, reporting.
-struct Pipeline {
-    raster: Raster,
-    mounting: Mounting,
-    format: Format,
-    geometry: Option<ScanGeometry>,
-    points: Vec<[f64; 2]>,
-    image: Vec<u8>,
+/// Counts for the summary printed at the end.
+#[derive(Debug, Default)]
+struct Summary {
     scans: u64,
-    discontinuities: u64,
-    window_start: Instant,
-    window_scans: u64,
-    window_points: u64,
+    rejected: u64,
+    latencies_us: Vec<u64>,
 }
 
-impl Pipeline {
-    fn new(raster: Raster, mounting: Mounting, format: Format) -> Pipeline {
-        Pipeline {
-            raster,
-            mounting,
-            format,
-            geometry: None,
-            points: Vec::with_capacity(1100),
-            image: vec![0; raster.pixels()],
-            scans: 0,
-            discontinuities: 0,
-            window_start: Instant::now(),
-            window_scans: 0,
-            window_points: 0,
+impl Summary {
+    fn scan(&mut self, latency_us: u64) {
+        self.scans += 1;
+        // Bounded: an hour at 40 Hz is 144,000 values; beyond that keep every tenth.
+        if self.latencies_us.len() < 200_000 || self.scans % 10 == 0 {
+            self.latencies_us.push(latency_us);
         }
     }
 
-    fn scan(&mut self, scan: &scip::Scan) {
-        let Some(geometry) = self.geometry else {
-            return;
-        };
-        self.points.clear();
-        let range = scan.range;
-        geometry.points_into(
-            &self.mounting,
-            u32::from(range.start),
-            u32::from(range.cluster),
-            &scan.ranges,
-            &mut self.points,
-        );
-        let in_box = self
-            .raster
-            .rasterize_into(self.points.iter().map(|p| (p[0], p[1])), &mut self.image);
-        let occupied = self.image.iter().filter(|&&p| p != 0).count();
-        self.scans += 1;
-        match self.format {
-            Format::Jsonl => println!(
-                "{}",
-                serde_json::json!({
-                    "timestamp_ms": scan.sensor_time_ms,
-                    "host_time_ns": scan.host_time_ns,
-                    "points": self.points.len(),
-                    "points_in_box": in_box,
-                    "occupied_pixels": occupied,
-                })
-            ),
-            Format::Text => {
-                self.window_scans += 1;
-                self.window_points += in_box as u64;
-                let elapsed = self.window_start.elapsed();
-                if elapsed >= Duration::from_secs(1) {
-                    println!(
-                        "scans {:>6}  {:5.1} Hz  points in box {:5.1}/scan  sensor time {} ms",
-                        self.scans,
-                        self.window_scans as f64 / elapsed.as_secs_f64(),
-                        self.window_points as f64 / self.window_scans as f64,
-                        scan.sensor_time_ms
-                    );
-                    self.window_start = Instant::now();
-                    self.window_scans = 0;
-                    self.window_points = 0;
-                }
+    fn percentile_ms(&mut self, p: f64) -> f64 {
+        self.latencies_us.sort_unstable();
+        status::percentile(&self.latencies_us, p) as f64 / 1000.0
+    }
+}
+
+/// Per-scan output on stdout.
+struct Output {
+    format: Format,
+    buf: Vec<u8>,
+}
+
+impl Output {
+    fn new(format: Format) -> Output {
+        Output {
+            format,
+            buf: Vec::with_capacity(1024),
+        }
+    }
+
+    fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
+        if self.format != Format::Jsonl {
+            return Ok(());
+        }
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, frame)?;
+        self.buf.push(b'\n');
+        let mut out = std::io::stdout().lock();
+        match out.write_all(&self.buf).and_then(|()| out.flush()) {
+            Ok(()) => Ok(()),
+            // A closed pipe (`ltgad run | head`) ends the run quietly.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                Err(anyhow::anyhow!("stdout closed"))
             }
+            Err(e) => Err(e.into()),
         }
     }
 }

@@ -1,0 +1,172 @@
+//! The live status line of `ltgad run`: what the operator sees once a second, printed by its own
+//! thread so that it keeps coming (and says STALLED) while no scan arrives.
+
+use infer::Frame;
+use scip::stats::Counters;
+use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// No scan for this long and the status line says STALLED.
+pub const STALL_AFTER: Duration = Duration::from_millis(500);
+
+/// What the scan loop reports to the status line.
+#[derive(Debug)]
+pub struct Window {
+    started: Instant,
+    last_scan: Option<Instant>,
+    scans: u64,
+    latencies_us: Vec<u64>,
+    last: Option<Frame>,
+    /// Scans the pipeline refused (wrong beam count).
+    pub rejected: u64,
+}
+
+impl Window {
+    fn new() -> Window {
+        Window {
+            started: Instant::now(),
+            last_scan: None,
+            scans: 0,
+            latencies_us: Vec::with_capacity(256),
+            last: None,
+            rejected: 0,
+        }
+    }
+
+    /// Records one processed scan.
+    pub fn scan(&mut self, frame: &Frame) {
+        self.scans += 1;
+        self.last_scan = Some(Instant::now());
+        if self.latencies_us.len() < self.latencies_us.capacity() {
+            self.latencies_us.push(frame.latency_us);
+        }
+        self.last = Some(*frame);
+    }
+}
+
+/// The p-th percentile (0-100, nearest rank) of sorted values.
+pub fn percentile(sorted: &[u64], p: f64) -> u64 {
+    if sorted.is_empty() {
+        return 0;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// Shared between the scan loop and the printer thread.
+pub type Shared = Arc<Mutex<Window>>;
+
+/// A new shared window.
+pub fn shared() -> Shared {
+    Arc::new(Mutex::new(Window::new()))
+}
+
+/// One status line from a window (then emptied), the driver's counters and the time since start.
+pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: u64) -> String {
+    let secs = now.duration_since(w.started).as_secs_f64().max(1e-3);
+    let rate = w.scans as f64 / secs;
+    w.latencies_us.sort_unstable();
+    let (p50, p99) = (
+        percentile(&w.latencies_us, 50.0),
+        percentile(&w.latencies_us, 99.0),
+    );
+    let stats = counters.snapshot();
+    let stalled = w
+        .last_scan
+        .is_none_or(|t| now.duration_since(t) >= STALL_AFTER);
+    let legs = match &w.last {
+        Some(f) => {
+            let leg = |name: &str, l: &infer::Leg| {
+                format!(
+                    "{name} ({:+.2}, {:.2}) m {:.2} m/s{}",
+                    l.x,
+                    l.y,
+                    l.vx.hypot(l.vy),
+                    if l.occluded { " occluded" } else { "" }
+                )
+            };
+            format!(
+                "{}  {}  {:<5} {:>3.0}%  seg {}",
+                leg("R", &f.legs.right),
+                leg("L", &f.legs.left),
+                f.gait.phase,
+                100.0 * f.gait.probabilities[usize::from(f.gait.code) - 1],
+                f.segment
+            )
+        }
+        None => "no legs yet".to_string(),
+    };
+    let s = format!(
+        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  corrupted {} dropped {} reconnects {}{}",
+        rate,
+        p50 as f64 / 1000.0,
+        p99 as f64 / 1000.0,
+        stats.checksum_errors + stats.bad_replies + stats.frame_errors + w.rejected + corrupted_extra,
+        stats.discontinuities,
+        stats.reconnects,
+        if stalled { "  STALLED" } else { "" }
+    );
+    w.started = now;
+    w.scans = 0;
+    w.latencies_us.clear();
+    s
+}
+
+/// Prints a status line every second until `stop` is set.
+pub fn spawn_printer(
+    window: Shared,
+    counters: Arc<Counters>,
+    stop: Arc<AtomicBool>,
+) -> std::thread::JoinHandle<()> {
+    std::thread::spawn(move || {
+        let mut next = Instant::now() + Duration::from_secs(1);
+        while !stop.load(Ordering::SeqCst) {
+            std::thread::sleep(Duration::from_millis(50));
+            let now = Instant::now();
+            if now < next {
+                continue;
+            }
+            next += Duration::from_secs(1);
+            let text = {
+                let mut w = window.lock().expect("status window");
+                line(&mut w, &counters, now, 0)
+            };
+            let mut out = std::io::stdout().lock();
+            let _ = writeln!(out, "{text}");
+            let _ = out.flush();
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_rank_percentiles() {
+        let v: Vec<u64> = (1..=100).collect();
+        assert_eq!(percentile(&v, 50.0), 50);
+        assert_eq!(percentile(&v, 99.0), 99);
+        assert_eq!(percentile(&[7], 99.0), 7);
+        assert_eq!(percentile(&[], 50.0), 0);
+    }
+
+    #[test]
+    fn a_window_without_scans_says_stalled() {
+        let mut w = Window::new();
+        let counters = Counters::default();
+        let text = line(&mut w, &counters, Instant::now(), 0);
+        assert!(
+            text.contains("STALLED") && text.contains("no legs yet"),
+            "{text}"
+        );
+        let mut f = Frame::default();
+        f.gait.code = 2;
+        w.scan(&f);
+        let text = line(&mut w, &counters, Instant::now(), 0);
+        assert!(!text.contains("STALLED"), "{text}");
+        assert!(text.contains("LDS") || text.contains("seg 0"), "{text}");
+    }
+}

@@ -1,0 +1,50 @@
+//! The per-scan inference pipeline of ltgad, on ONNX Runtime.
+//!
+//! One type, [`Pipeline`], owns the whole path of a scan: ranges → walker-frame points (`geom`)
+//! → occupancy raster (`geom`) → tracker graph (CNN + LSTM) → decoded leg centres (`geom` label
+//! grid) → a constant-velocity Kalman filter per leg (position, velocity, occluded flag) → gait
+//! graph → gait phase with probabilities. The live command, the evaluation, the benchmark and the
+//! Python binding all call it.
+//!
+//! - [`runtime`]: finds and loads the ONNX Runtime library (never leaving it to chance).
+//! - [`spec`]: `model-spec.json`, checked against what this runtime does.
+//! - [`models`]: the model directory, its two graphs, and running them frame by frame or in batches.
+//! - [`graph`]: one ONNX graph with preallocated inputs and outputs (no allocation per frame).
+//! - [`state`]: recurrent state the caller owns, copies and resets.
+//! - [`kalman`]: the per-leg constant-velocity filter.
+//! - [`frame`]: the output of one scan ([`Frame`]) and the steps after the tracker graph.
+//! - [`pipeline`]: the per-scan pipeline.
+//! - [`offline`]: whole segments at once, on several threads.
+//!
+//! ```no_run
+//! use infer::{Models, Pipeline, PipelineConfig, ScanInput};
+//! let models = Models::load(&infer::resolve_models_dir(None)?, &infer::RuntimeOptions::default())?;
+//! let mut pipeline = Pipeline::new(models, PipelineConfig::default())?;
+//! let frame = pipeline.push_points(&[[-0.1, 0.6], [0.12, 0.55]], 0, 0)?;
+//! println!("{}", serde_json::to_string(frame).unwrap());
+//! # Ok::<(), infer::Error>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+pub mod frame;
+pub mod graph;
+pub mod kalman;
+pub mod models;
+pub mod offline;
+pub mod pipeline;
+pub mod runtime;
+pub mod spec;
+pub mod state;
+
+pub use error::Error;
+pub use frame::{Frame, Gait, Leg, Legs, OcclusionConfig};
+pub use kalman::{FilterConfig, LegFilter};
+pub use offline::{track_segments, SegmentTrack};
+pub use pipeline::{Pipeline, PipelineConfig, ScanInput, StageTimes, STAGES};
+
+pub use models::{resolve_models_dir, Models};
+
+pub use runtime::{RuntimeOptions, RUNTIME_INSTALL_HINT};
+pub use spec::ModelSpec;
+pub use state::{RecurrentState, State};

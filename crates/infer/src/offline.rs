@@ -1,0 +1,121 @@
+//! Offline tracking: whole segments at once. The tracker graph runs on [`CHUNK`] frames per
+//! call (the CNN batched over them, the LSTM in order inside the graph, state carried between
+//! calls); segments are independent (each starts from zero state), so several run in parallel,
+//! one model instance and one thread each.
+
+use crate::frame::Frame;
+use crate::models::Models;
+use crate::runtime::RuntimeOptions;
+use crate::Error;
+use geom::{LabelGrid, Raster};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Frames per tracker call in batch mode.
+pub const CHUNK: usize = 256;
+
+/// What the graphs say about one segment, frame by frame.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SegmentTrack {
+    /// Decoded centres (`x_r, y_r, x_l, y_l`, m) of the tracker's grids.
+    pub decoded: Vec<[f32; 4]>,
+    /// Confidence of the cell each centre came from (right, left).
+    pub confidence: Vec<[f32; 2]>,
+    /// Gait logits from the decoded centres.
+    pub gait_logits: Vec<[f32; 4]>,
+}
+
+/// Rasterises `frames` (points in m; NaN and `(0, 0)` are no points) into `out`, one image per
+/// frame, as float32 0/1 — the tracker's input.
+pub fn rasterize_frames(raster: &Raster, frames: &[&[[f32; 2]]], out: &mut Vec<f32>) {
+    let px = raster.pixels();
+    out.clear();
+    out.resize(frames.len() * px, 0.0);
+    for (i, points) in frames.iter().enumerate() {
+        let image = &mut out[i * px..(i + 1) * px];
+        for p in *points {
+            if let Some((r, c)) = raster.cell(f64::from(p[0]), f64::from(p[1])) {
+                image[r * raster.size + c] = 1.0;
+            }
+        }
+    }
+}
+
+impl Models {
+    /// Tracks one segment from zero state and classifies its gait from the decoded centres.
+    pub fn track_frames(&mut self, frames: &[&[[f32; 2]]]) -> Result<SegmentTrack, Error> {
+        let grid = LabelGrid {
+            bbox: self.raster.bbox,
+            ..LabelGrid::default()
+        };
+        let mut state = self.tracker.zero_state();
+        let mut images = Vec::new();
+        let mut out = SegmentTrack::default();
+        let mut frame = Frame::default();
+        let post = crate::frame::PostProcess::new(grid, Default::default(), Default::default());
+        for chunk in frames.chunks(CHUNK) {
+            rasterize_frames(&self.raster, chunk, &mut images);
+            let grids = self.tracker.run_frames(&images, &mut state)?;
+            for g in grids.chunks_exact(self.tracker.frame_out()) {
+                let confidence = post.decode(g, &mut frame);
+                out.decoded.push(frame.decoded);
+                out.confidence.push(confidence);
+            }
+        }
+        out.gait_logits = self.gait_logits(&out.decoded)?;
+        Ok(out)
+    }
+
+    /// Gait logits of a sequence of centres (`x_r, y_r, x_l, y_l`) from zero state.
+    pub fn gait_logits(&mut self, centres: &[[f32; 4]]) -> Result<Vec<[f32; 4]>, Error> {
+        let mut state = self.gait.zero_state();
+        let mut out = Vec::with_capacity(centres.len());
+        for chunk in centres.chunks(CHUNK) {
+            let flat: Vec<f32> = chunk.iter().flatten().copied().collect();
+            let logits = self.gait.run_frames(&flat, &mut state)?;
+            out.extend(logits.chunks_exact(4).map(|l| [l[0], l[1], l[2], l[3]]));
+        }
+        Ok(out)
+    }
+}
+
+/// Tracks every segment (each a list of frames' points) from zero state on `threads` threads,
+/// each with its own instance of the models in `dir`. Results are in the order of `segments`.
+pub fn track_segments(
+    dir: &Path,
+    raster: Raster,
+    options: &RuntimeOptions,
+    segments: &[Vec<&[[f32; 2]]>],
+    threads: usize,
+) -> Result<Vec<SegmentTrack>, Error> {
+    let threads = threads.clamp(1, segments.len().max(1));
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<SegmentTrack>>> = Mutex::new(vec![None; segments.len()]);
+    let worker = || -> Result<(), Error> {
+        let mut models = Models::load_for(dir, raster, options)?;
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(frames) = segments.get(i) else {
+                return Ok(());
+            };
+            let track = models.track_frames(frames)?;
+            results
+                .lock()
+                .expect("no worker panics while holding the lock")[i] = Some(track);
+        }
+    };
+    std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads).map(|_| s.spawn(worker)).collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("tracking worker panicked"))
+            .collect::<Result<Vec<()>, Error>>()
+    })?;
+    Ok(results
+        .into_inner()
+        .expect("no worker panics while holding the lock")
+        .into_iter()
+        .map(|r| r.expect("every segment tracked"))
+        .collect())
+}

@@ -1,0 +1,196 @@
+//! Finding and loading the ONNX Runtime shared library.
+//!
+//! `ort` is built with `load-dynamic`: nothing is linked at build time and the library is opened
+//! at run time. Left alone, `ort` looks for `libonnxruntime.so` once and panics when it is absent;
+//! here the library is resolved explicitly, in this order, and the first one that loads wins:
+//!
+//! 1. the path given by the caller (`ltgad --ort-lib PATH`),
+//! 2. `ORT_DYLIB_PATH`,
+//! 3. the `onnxruntime` Python package of a virtual environment: `$VIRTUAL_ENV`, then `.venv` in
+//!    the working directory or any of its parents, then `.venv` beside the executable or in any of
+//!    its parents (so `target/release/ltgad` finds the project's `.venv`),
+//! 4. `libonnxruntime.so*` beside the executable,
+//! 5. the directories of `LD_LIBRARY_PATH` and the system library directories.
+//!
+//! When none loads, the error lists every candidate with the reason and says how to install one.
+
+use crate::Error;
+use ort::environment::Environment;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+/// How to get a suitable ONNX Runtime, shown when none is found.
+pub const RUNTIME_INSTALL_HINT: &str = "ltgad needs ONNX Runtime ≥ 1.31 (API 31). Install it with \
+`scripts/setup` (the project's .venv), or `pip install 'onnxruntime>=1.31.1,<1.40'` into any \
+virtual environment and activate it, or point ORT_DYLIB_PATH (or --ort-lib) at libonnxruntime.so.";
+
+/// Options for loading ONNX Runtime and building sessions.
+#[derive(Debug, Clone, Default)]
+pub struct RuntimeOptions {
+    /// An explicit library path, tried first.
+    pub library: Option<PathBuf>,
+}
+
+/// The loaded library: where it came from and the process-wide `ort` environment.
+struct Loaded {
+    path: PathBuf,
+    env: Environment,
+}
+
+static LOADED: OnceLock<Loaded> = OnceLock::new();
+
+/// The process-wide ONNX Runtime environment, loading the library on first use.
+///
+/// The library can be loaded once per process: later calls return the first one loaded whatever
+/// `options` say.
+pub fn environment(options: &RuntimeOptions) -> Result<&'static Environment, Error> {
+    if let Some(loaded) = LOADED.get() {
+        return Ok(&loaded.env);
+    }
+    let mut tried = Vec::new();
+    for candidate in candidates(options) {
+        if !candidate.is_file() {
+            tried.push(format!("  {} (not there)", candidate.display()));
+            continue;
+        }
+        match load(&candidate) {
+            Ok(env) => {
+                let loaded = LOADED.get_or_init(|| Loaded {
+                    path: candidate.clone(),
+                    env,
+                });
+                log::info!("ONNX Runtime from {}", loaded.path.display());
+                return Ok(&loaded.env);
+            }
+            Err(why) => tried.push(format!("  {} ({why})", candidate.display())),
+        }
+    }
+    Err(Error::RuntimeNotFound {
+        tried,
+        hint: RUNTIME_INSTALL_HINT,
+    })
+}
+
+/// The library loaded by [`environment`], if any.
+pub fn loaded_library() -> Option<&'static Path> {
+    LOADED.get().map(|l| l.path.as_path())
+}
+
+fn load(path: &Path) -> Result<Environment, String> {
+    let builder = ort::init_from(path).map_err(|e| e.to_string())?;
+    builder
+        .with_name("ltgad")
+        .build()
+        .map_err(|e| e.to_string())
+}
+
+/// Every place to look, in order (existing or not).
+fn candidates(options: &RuntimeOptions) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Some(p) = &options.library {
+        out.push(p.clone());
+    }
+    if let Some(p) = std::env::var_os("ORT_DYLIB_PATH").filter(|p| !p.is_empty()) {
+        out.push(PathBuf::from(p));
+    }
+    let exe_dir = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.parent().map(Path::to_path_buf));
+    let mut venvs = Vec::new();
+    if let Some(v) = std::env::var_os("VIRTUAL_ENV").filter(|p| !p.is_empty()) {
+        venvs.push(PathBuf::from(v));
+    }
+    let starts = [std::env::current_dir().ok(), exe_dir.clone()];
+    for start in starts.iter().flatten() {
+        for dir in start.ancestors() {
+            venvs.push(dir.join(".venv"));
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    for venv in venvs {
+        if seen.insert(venv.clone()) {
+            out.extend(venv_libraries(&venv));
+        }
+    }
+    let mut dirs: Vec<PathBuf> = exe_dir.into_iter().collect();
+    if let Some(paths) = std::env::var_os("LD_LIBRARY_PATH") {
+        dirs.extend(std::env::split_paths(&paths));
+    }
+    dirs.extend(
+        ["/usr/local/lib", "/usr/lib/x86_64-linux-gnu", "/usr/lib"]
+            .iter()
+            .map(PathBuf::from),
+    );
+    for dir in dirs {
+        match libraries_in(&dir) {
+            found if found.is_empty() => out.push(dir.join("libonnxruntime.so")),
+            found => out.extend(found),
+        }
+    }
+    out
+}
+
+/// `libonnxruntime.so*` of the `onnxruntime` package in a virtual environment.
+fn venv_libraries(venv: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(venv.join("lib")) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for entry in entries.flatten() {
+        let capi = entry.path().join("site-packages/onnxruntime/capi");
+        out.extend(libraries_in(&capi));
+    }
+    out
+}
+
+/// Files named `libonnxruntime.so` or `libonnxruntime.so.<version>` in `dir`, newest version first.
+fn libraries_in(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut found: Vec<PathBuf> = entries
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n == "libonnxruntime.so" || n.starts_with("libonnxruntime.so."))
+        })
+        .collect();
+    found.sort();
+    found.reverse();
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explicit_path_comes_first_and_versions_sort_newest_first() {
+        let dir = std::env::temp_dir().join(format!("ltgad-ort-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in [
+            "libonnxruntime.so.1.31.1",
+            "libonnxruntime.so.1.32.0",
+            "libother.so",
+        ] {
+            std::fs::write(dir.join(name), b"").unwrap();
+        }
+        let found = libraries_in(&dir);
+        let names: Vec<_> = found
+            .iter()
+            .map(|p| p.file_name().unwrap().to_str().unwrap().to_string())
+            .collect();
+        assert_eq!(
+            names,
+            ["libonnxruntime.so.1.32.0", "libonnxruntime.so.1.31.1"]
+        );
+        let explicit = dir.join("mine.so");
+        let all = candidates(&RuntimeOptions {
+            library: Some(explicit.clone()),
+        });
+        assert_eq!(all[0], explicit);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
