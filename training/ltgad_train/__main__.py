@@ -110,13 +110,13 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         runner = E.TorchRunner(load_checkpoint(Path(args.torch))[0], cnn_only=args.cnn_only)
     else:
         if args.cnn_only:
-            raise SystemExit("--cnn-only needs --torch CHECKPOINT (the exported tracker includes the recurrent layer)")
+            raise C.UsageError("--cnn-only needs --torch CHECKPOINT (the exported tracker has the recurrent layer)")
         runner = E.OnnxRunner(Path(args.models))
     recordings = E.load_recordings(args.data) if args.data else []
     if args.synthetic:
         recordings += E.synthetic_test_set(args.synthetic, args.synthetic_seed, DataConfig())
     if not recordings:
-        raise SystemExit("nothing to evaluate: give --data DIR... and/or --synthetic FRAMES")
+        raise C.UsageError("nothing to evaluate: give --data DIR... and/or --synthetic FRAMES")
     report, raw = E.evaluate(runner, recordings, per_recording=args.per_recording)
     if args.plots:
         from .plots import write_plots
@@ -181,9 +181,12 @@ def main(argv: list[str] | None = None) -> int:
     torch.set_num_threads(1)
     try:
         return args.func(args)
-    except (ValueError, FileNotFoundError, ltgad.LtgadError) as err:
+    except C.UsageError as err:  # a mistake on the command line
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except (ValueError, OSError, ltgad.LtgadError) as err:  # data, files, models: runtime errors
+        print(f"error: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

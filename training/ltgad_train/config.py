@@ -142,6 +142,10 @@ class RunConfig:
     gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model
 
 
+class UsageError(ValueError):
+    """A command-line mistake (bad override, missing argument): the CLI exits with 2, other errors with 1."""
+
+
 REPO_ROOT = Path(__file__).resolve().parents[2]  # the folder holding training/ (ltgad_train is installed editable)
 
 
@@ -191,20 +195,20 @@ def apply_overrides(cfg: typing.Any, overrides: list[str]) -> typing.Any:
     """Apply ``section.key=value`` (or ``key=value``) overrides in place; returns `cfg`."""
     for item in overrides:
         if "=" not in item:
-            raise ValueError(f"override {item!r}: expected key=value, e.g. cnn.filters=32")
+            raise UsageError(f"override {item!r}: expected key=value, e.g. cnn.filters=32")
         path, text = item.split("=", 1)
         *parents, leaf = path.split(".")
         target = cfg
         for name in parents:
             if not hasattr(target, name) or not dataclasses.is_dataclass(getattr(target, name)):
-                raise ValueError(f"override {item!r}: no config section {name!r}")
+                raise UsageError(f"override {item!r}: no config section {name!r}")
             target = getattr(target, name)
         hints = typing.get_type_hints(type(target))
         if leaf not in hints or dataclasses.is_dataclass(hints[leaf]):
             known = ", ".join(sorted(hints))
-            raise ValueError(f"override {item!r}: {type(target).__name__} has no field {leaf!r} (fields: {known})")
+            raise UsageError(f"override {item!r}: {type(target).__name__} has no field {leaf!r} (fields: {known})")
         try:
             setattr(target, leaf, _parse_value(hints[leaf], text))
         except ValueError as err:
-            raise ValueError(f"override {item!r}: {err}") from None
+            raise UsageError(f"override {item!r}: {err}") from None
     return cfg

@@ -69,21 +69,46 @@ class TorchRunner:
         return logits.squeeze(0).numpy()
 
 
+SPEC_FIELDS = ("tracker.file", "tracker.input.name", "tracker.output.name", "tracker.output.shape", "tracker.state",
+               "gait.file", "gait.input.name", "gait.output.name", "gait.output.shape", "gait.state")  # fmt: skip
+
+
+def read_spec(path: Path) -> dict:
+    """`model-spec.json` with the fields the runners use; a missing or malformed one names the file and field."""
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no model spec (run `python -m ltgad_train export` first)")
+    try:
+        spec = json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise ValueError(f"{path}: not valid JSON ({err})") from None
+    for field in SPEC_FIELDS:
+        node = spec
+        for part in field.split("."):
+            if not isinstance(node, dict) or part not in node:
+                raise ValueError(f"{path}: missing field {field!r}")
+            node = node[part]
+    for key in ("tracker", "gait"):
+        for i, state in enumerate(spec[key]["state"]):
+            for part in ("input", "output", "shape"):
+                if not isinstance(state, dict) or part not in state:
+                    raise ValueError(f"{path}: missing field '{key}.state[{i}].{part}'")
+    return spec
+
+
 class OnnxRunner:
     """Runs the exported `tracker.onnx` / `gait.onnx` described by `model-spec.json` in `model_dir`."""
 
     def __init__(self, model_dir: Path) -> None:
         import onnxruntime as ort
 
-        spec_path = Path(model_dir) / "model-spec.json"
-        if not spec_path.is_file():
-            raise FileNotFoundError(f"{spec_path}: no model spec (run `python -m ltgad_train export` first)")
-        self.spec = json.loads(spec_path.read_text())
+        self.spec = read_spec(Path(model_dir) / "model-spec.json")
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = 1
         self.sessions = {}
         for key in ("tracker", "gait"):
             path = Path(model_dir) / self.spec[key]["file"]
+            if not path.is_file():
+                raise FileNotFoundError(f"{path}: missing (named by {key}.file in {model_dir}/model-spec.json)")
             self.sessions[key] = ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
 
     def _stream(self, key: str, inputs: list[np.ndarray]) -> np.ndarray:

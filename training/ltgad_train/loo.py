@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import data as D
-from .config import RunConfig, resolve_data
+from .config import RunConfig, UsageError, resolve_data
 from .evaluate import TorchRunner, evaluate, load_recordings
 from .model import load_checkpoint
 from .train import run
@@ -88,7 +88,7 @@ def fold_groups(recordings: list[str], by: str) -> dict[str, list[str]]:
     if by == "recording":
         return {r: [r] for r in recordings}
     if by != "subject":
-        raise ValueError(f"--by must be recording or subject, got {by!r}")
+        raise UsageError(f"--by must be recording or subject, got {by!r}")
     groups: dict[str, list[str]] = {}
     for r in recordings:
         groups.setdefault(subject_of(r), []).append(r)
@@ -107,7 +107,7 @@ def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False, by: str = "r
     names = folds or list(groups)
     unknown = [n for n in names if n not in groups]
     if unknown:
-        raise ValueError(f"unknown folds {unknown}; folds: {list(groups)}")
+        raise UsageError(f"unknown folds {unknown}; folds: {list(groups)}")
     results: dict[str, dict] = {}
     t0 = time.monotonic()
     for name in names:

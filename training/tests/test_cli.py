@@ -8,7 +8,6 @@ from pathlib import Path
 import ltgad
 import pytest
 
-from ltgad_train import data as D
 from ltgad_train.__main__ import main
 from ltgad_train.model import Bundle
 
@@ -23,7 +22,43 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
-def test_evaluate_json_shape(
+def _independent_reference(models: Path, recording: Path) -> dict[str, float]:
+    """Tracking errors and gait accuracy recomputed from the raw files, onnxruntime and the binding's
+    raster/decoder only (no ltgad_train code): the oracle for `evaluate`."""
+    import numpy as np
+    import onnxruntime as ort
+
+    spec = json.loads((models / "model-spec.json").read_text())
+    rec = ltgad.read_recording(str(recording))
+    points, centers = np.asarray(rec.points), np.asarray(rec.centers)
+    box = tuple(spec["raster"]["box"])
+    tracker = ort.InferenceSession(str(models / "tracker.onnx"), providers=["CPUExecutionProvider"])
+    gait = ort.InferenceSession(str(models / "gait.onnx"), providers=["CPUExecutionProvider"])
+
+    def zeros(key: str) -> dict[str, np.ndarray]:
+        return {s["input"]: np.zeros(s["shape"], np.float32) for s in spec[key]["state"]}
+
+    errors, hits, frames = [], 0, 0
+    for start, end in rec.segments:
+        raster = np.asarray(ltgad.rasterize(points[start : end + 1], box=box, size=112), np.float32)[:, None]
+        grid = tracker.run(["grid"], {"raster": raster, **zeros("tracker")})[0]
+        pred, _ = ltgad.decode_labels(grid, box=box)
+        true = centers[start : end + 1]
+        xs, ys = true[:, [0, 2]], true[:, [1, 3]]
+        inside = ((xs > box[0]) & (xs < box[1]) & (ys > box[2]) & (ys < box[3])).all(1)
+        errors.append(np.hypot(*(np.asarray(pred) - true).reshape(-1, 2, 2).transpose(2, 0, 1))[inside])
+    codes = np.asarray(rec.gait)
+    for start, end in rec.gait_segments:
+        c = centers[start : end + 1].astype(np.float32)
+        logits = gait.run(["logits"], {"centers": c, **zeros("gait")})[0]
+        labelled = codes[start : end + 1] > 0
+        hits += int((logits.argmax(1)[labelled] == codes[start : end + 1][labelled] - 1).sum())
+        frames += int(labelled.sum())
+    e = np.concatenate(errors) * 100
+    return {"mean_cm": e.mean(), "max_cm": e.max(), "frames": len(e), "accuracy": hits / frames, "gait_frames": frames}
+
+
+def test_evaluate_json_matches_an_independent_computation(
     exported: tuple[Bundle, Path], recording: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     _, models = exported
@@ -32,12 +67,12 @@ def test_evaluate_json_shape(
     assert set(report) == {"tracking", "gait", "gait_from_annotations"}
     assert set(report["tracking"]) == TRACK
     assert set(report["gait"]) == GAIT and set(report["gait_from_annotations"]) == GAIT
-    rec = ltgad.read_recording(str(recording))
-    segs = D.recording_segments(rec, "tracking", name="sim_walk")
-    assert report["tracking"]["frames"] == sum(int(s.labelled.sum()) for s in segs)
-    assert report["gait"]["frames"] == sum(int((s.gait > 0).sum()) for s in segs)
-    assert 0.0 <= report["gait"]["accuracy"] <= 1.0
-    assert report["tracking"]["max_cm"] >= report["tracking"]["p95_cm"] >= report["tracking"]["median_cm"]
+    ref = _independent_reference(models, recording)
+    assert report["tracking"]["frames"] == ref["frames"]
+    assert report["tracking"]["mean_cm"] == pytest.approx(ref["mean_cm"], abs=1e-4)
+    assert report["tracking"]["max_cm"] == pytest.approx(ref["max_cm"], abs=1e-4)
+    assert report["gait_from_annotations"]["frames"] == ref["gait_frames"]
+    assert report["gait_from_annotations"]["accuracy"] == pytest.approx(ref["accuracy"], abs=1e-9)
 
 
 def test_evaluate_torch_matches_onnx(
@@ -59,5 +94,28 @@ def test_evaluate_torch_matches_onnx(
 
 
 def test_evaluate_reports_missing_models(tmp_path: Path, recording: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["evaluate", "--data", str(recording), "--models", str(tmp_path), "--json"]) == 2
+    assert main(["evaluate", "--data", str(recording), "--models", str(tmp_path), "--json"]) == 1  # runtime error
     assert "model-spec.json" in capsys.readouterr().err
+
+
+def test_malformed_spec_names_the_file_and_field(
+    exported: tuple[Bundle, Path], recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _, models = exported
+    spec = json.loads((models / "model-spec.json").read_text())
+    del spec["gait"]["output"]["name"]
+    (tmp_path / "model-spec.json").write_text(json.dumps(spec))
+    assert main(["evaluate", "--data", str(recording), "--models", str(tmp_path), "--json"]) == 1
+    err = capsys.readouterr().err
+    assert str(tmp_path / "model-spec.json") in err and "'gait.output.name'" in err
+    (tmp_path / "model-spec.json").write_text("{not json")
+    assert main(["evaluate", "--data", str(recording), "--models", str(tmp_path), "--json"]) == 1
+    assert "not valid JSON" in capsys.readouterr().err
+
+
+def test_usage_errors_exit_with_2(recording: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["train", "--out", "unused", "--set", "cnn.filterz=3"]) == 2
+    assert "no field 'filterz'" in capsys.readouterr().err
+    assert main(["evaluate", "--cnn-only", "--data", str(recording)]) == 2
+    assert main(["evaluate"]) == 2
+    assert "nothing to evaluate" in capsys.readouterr().err

@@ -83,5 +83,12 @@ def test_bidirectional_gait_is_refused(tmp_path: Path) -> None:
     bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
     with pytest.raises(ValueError, match="bidirectional"):
         export(bundle, to_dict(cfg), tmp_path)
-    logits = TorchRunner(bundle).gait(np.zeros((7, 4), np.float32))
-    assert logits.shape == (7, 4)
+    centers = np.random.default_rng(0).uniform(-0.3, 0.9, (7, 4)).astype(np.float32)
+    later = centers.copy()
+    later[-1] += 0.2
+    runner = TorchRunner(bundle)
+    # the first frame's logits depend on the last frame: the model looks ahead, so it cannot stream
+    assert np.abs(runner.gait(centers)[0] - runner.gait(later)[0]).max() > 1e-4
+    cfg.gait.bidirectional = False
+    causal = TorchRunner(Bundle(cfg.cnn, cfg.tracker, cfg.gait))
+    np.testing.assert_array_equal(causal.gait(centers)[0], causal.gait(later)[0])

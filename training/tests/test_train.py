@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 from conftest import tiny_config
 
@@ -12,7 +13,7 @@ from ltgad_train import data as D
 from ltgad_train.config import apply_overrides, from_dict, to_dict
 from ltgad_train.losses import class_weights, gait_loss, grid_loss
 from ltgad_train.model import Bundle, load_checkpoint, save_checkpoint
-from ltgad_train.train import Data, cache, fit, sequence_batch
+from ltgad_train.train import cache, fit, sequence_batch
 
 
 def _losses(step, params, n: int = 30, lr: float = 3e-3) -> list[float]:
@@ -94,7 +95,45 @@ def test_fit_resumes_from_its_checkpoint(tmp_path: Path, segments: list[D.Segmen
     assert second["steps"] == 8
     last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
     assert [h["step"] for h in last["history"]] == [0, 2, 4, 6, 8]
-    assert second["best_val"] <= first["best_val"]
+
+
+def test_interrupted_fit_resumes_exactly(tmp_path: Path, segments: list[D.Segment]) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.train_gait.max_steps, cfg.train_gait.eval_every = 8, 2
+    x = torch.from_numpy(np.stack([s.centers[:64] for s in segments]))
+    y = torch.from_numpy(np.stack([D.gait_classes(s.gait[:64]) for s in segments]))
+
+    def train(out: Path, crash_at: int | None, resume: bool) -> dict[str, torch.Tensor]:
+        torch.manual_seed(0)
+        bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)  # a fresh process: same initial weights, same seed
+        calls = [0]
+
+        def step(rng: np.random.Generator):
+            calls[0] += 1
+            if calls[0] == crash_at:
+                raise RuntimeError("interrupted")
+            noise = torch.from_numpy(rng.normal(0, 0.01, x.shape).astype(np.float32))  # uses the numpy stream
+            loss = gait_loss(bundle.gait(x + noise)[0], y, torch.ones(4))  # dropout uses the torch stream
+            return loss, {"loss": float(loss.detach())}
+
+        def val():
+            with torch.no_grad():
+                return float(gait_loss(bundle.gait(x)[0], y, torch.ones(4))), {}
+
+        out.mkdir(exist_ok=True)
+        fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, out, resume=resume)
+        return torch.load(out / "gait_last.pt", weights_only=False)["model"]
+
+    straight = train(tmp_path / "a", None, False)
+    with pytest.raises(RuntimeError, match="interrupted"):
+        train(tmp_path / "b", 6, False)  # dies during step 6, after the step-4 checkpoint
+    resumed = train(tmp_path / "b", None, True)
+    for k, v in straight.items():
+        torch.testing.assert_close(resumed[k], v, rtol=0, atol=0)
+    torch.manual_seed(0)
+    initial = Bundle(cfg.cnn, cfg.tracker, cfg.gait).state_dict()
+    moved = max(float((straight[k] - v).abs().max()) for k, v in initial.items() if k.startswith("gait.rnn"))
+    assert moved > 1e-4  # training changed the weights, so equality is not trivial
 
 
 def test_checkpoint_carries_its_config(tmp_path: Path) -> None:
@@ -125,7 +164,9 @@ def test_data_split_keeps_segments_apart(segments: list[D.Segment]) -> None:
     train, val = D.split_tail(segments, 0.2, min_len=10)
     assert [len(s) for s in train] == [120, 120] and [len(s) for s in val] == [30, 30]
     assert val[0].name.endswith(":120-149")
-    assert isinstance(Data(train, val, [], []), Data)
+    for seg, tr, va in zip(segments, train, val, strict=True):  # the tail, frame for frame, and nothing else
+        np.testing.assert_array_equal(va.centers, seg.centers[120:])
+        np.testing.assert_array_equal(tr.points, seg.points[:120])
 
 
 def test_untrained_residual_tracker_is_the_cnn() -> None:
@@ -138,4 +179,11 @@ def test_untrained_residual_tracker_is_the_cnn() -> None:
     cfg.tracker.residual = False
     plain = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
     with torch.no_grad():
-        assert plain.rnn.gain is None and float(plain.tracker()(x)[0].abs().max()) < 1.0  # tanh-bounded LSTM output
+        out = plain.tracker()(x)[0]
+        cnn = plain.cnn(x)
+        h = torch.zeros(1, 1, 294)
+        c = torch.zeros(1, 1, 294)
+        for t in range(len(x)):  # the thesis form: the output is the LSTM's hidden state, frame by frame
+            _, (h, c) = plain.rnn.rnn(cnn[t : t + 1].unsqueeze(0), (h, c))
+            torch.testing.assert_close(out[t], h[0, 0])
+    assert plain.rnn.gain is None and float((out - cnn).abs().max()) > 1e-2
