@@ -122,6 +122,13 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     )
     gait_spec["input"]["values"] = "decoded leg centres in metres (x_right, y_right, x_left, y_left), walker frame"
     gait_spec["output"]["values"] = "unnormalised scores of the gait classes (softmax for probabilities)"
+    gait_spec["input"]["features"] = (
+        "computed inside the graph: (x_left - x_right, y_left - y_right), normalised (independent of where in the "
+        "box the patient walks)"
+        if b.gait.relative
+        else "the four centres, normalised inside the graph"
+    )
+    tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
     box = list(ltgad.DEFAULT_BOX)
     spec = {
         "format": SPEC_FORMAT,

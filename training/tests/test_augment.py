@@ -148,3 +148,23 @@ def test_error_breakdown_counts_every_leg_once(segments: list[D.Segment], tmp_pa
             assert report["gait"][name]["mean_cm"] == pytest.approx(3.5, abs=1e-4)
     worst_frames(results, table, tmp_path / "w.png", "test")
     assert (tmp_path / "w.png").stat().st_size > 1000
+
+
+def test_conv_head_and_relative_gait_export_with_parity(tmp_path: Path, segments: list[D.Segment]) -> None:
+    import json
+
+    from ltgad_train.config import to_dict
+    from ltgad_train.export import export, parity
+    from ltgad_train.model import Bundle
+
+    cfg = tiny_config()
+    cfg.cnn.head, cfg.gait.inputs = "conv", "relative"
+    torch.manual_seed(1)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    bundle.rnn.gain.data.uniform_(-1.0, 1.0)
+    bundle.gait.set_normalisation(torch.tensor([0.2, 0.0]), torch.tensor([0.1, 0.2]))
+    spec = export(bundle, to_dict(cfg), tmp_path)
+    result = parity(bundle, tmp_path, [s.points[:60] for s in segments])
+    assert max(result.values()) <= 1e-4
+    assert spec["tracker"]["cnn_head"] == "conv" and "x_left - x_right" in spec["gait"]["input"]["features"]
+    assert json.loads((tmp_path / "model-spec.json").read_text())["gait"]["input"]["shape"] == ["frames", 4]
