@@ -1,6 +1,6 @@
 //! The command-line grammar (clap derive). Each command's options live with its module.
 
-use crate::commands::{dataset_generate, dataset_info, run, sensor, sim_sensor};
+use crate::commands::{bench, dataset_generate, dataset_info, eval, run, sensor, sim_sensor};
 use clap::{Parser, Subcommand};
 
 /// Leg tracking and gait analysis for robotic walkers from a 2D LiDAR.
@@ -15,9 +15,13 @@ pub struct Cli {
 /// Top-level commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// The live pipeline: stream the sensor (or, with none named, a simulated walking user),
-    /// find the legs' points and rasterise them, reporting as it goes.
+    /// The live pipeline: stream the sensor (or, with none named, a simulated walking user) and
+    /// track both legs and the gait phase in every scan.
     Run(run::Args),
+    /// Per-stage latency of the live pipeline and offline throughput on this machine.
+    Bench(bench::Args),
+    /// Tracking and gait accuracy of the models on LTGAD recordings.
+    Eval(eval::Args),
     /// Simulators: a Hokuyo sensor speaking SCIP 2.0.
     #[command(subcommand)]
     Sim(SimCommand),

@@ -25,6 +25,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod discover;
 mod error;
 pub mod files;
 mod lines;
@@ -34,6 +35,7 @@ mod segments;
 mod summary;
 mod write;
 
+pub use discover::find_recordings;
 pub use error::{DatasetError, ErrorKind};
 pub use read::read_recording;
 pub use recording::{Recording, Segment};

@@ -1,12 +1,11 @@
 //! `ltgad dataset info DIR... [--json]`: frames, segments, labels and gait-class shares of LTGAD
 //! recordings, one line (or JSON object) per recording and a total.
 
-use anyhow::{Context, Result};
-use dataset::files::LASERPOINTS;
+use anyhow::Result;
 use dataset::{read_recording, Summary};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Options.
 #[derive(Debug, clap::Args)]
@@ -25,7 +24,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let mut dirs = Vec::new();
     for dir in &args.dirs {
-        dirs.extend(recordings_in(dir)?);
+        dirs.extend(dataset::find_recordings(dir)?);
     }
     let mut rows = Vec::with_capacity(dirs.len());
     for dir in dirs {
@@ -61,30 +60,6 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// `dir` itself, or its recording subfolders if `dir` is a database root.
-fn recordings_in(dir: &Path) -> Result<Vec<PathBuf>> {
-    if !dir.is_dir() || dir.join(LASERPOINTS).exists() {
-        return Ok(vec![dir.to_path_buf()]);
-    }
-    let entries =
-        std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
-    let mut subdirs = Vec::new();
-    for entry in entries {
-        let path = entry
-            .with_context(|| format!("cannot list {}", dir.display()))?
-            .path();
-        if path.join(LASERPOINTS).is_file() {
-            subdirs.push(path);
-        }
-    }
-    subdirs.sort();
-    Ok(if subdirs.is_empty() {
-        vec![dir.to_path_buf()]
-    } else {
-        subdirs
-    })
 }
 
 /// The counts of one summary as a JSON object; shares are fractions (0-1), `null` without labels.

@@ -1,7 +1,9 @@
 //! One module per command; [`dispatch`] routes a parsed command to it.
 
+pub mod bench;
 pub mod dataset_generate;
 pub mod dataset_info;
+pub mod eval;
 pub mod run;
 pub mod sensor;
 pub mod sim_sensor;
@@ -12,6 +14,8 @@ use crate::cli::{Command, DatasetCommand, SensorCommand, SimCommand};
 pub fn dispatch(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Run(args) => run::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Eval(args) => eval::run(args),
         Command::Sim(SimCommand::Sensor(args)) => sim_sensor::run(args),
         Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
         Command::Sensor(SensorCommand::Scan(args)) => sensor::scan(args),

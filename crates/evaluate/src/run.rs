@@ -1,0 +1,171 @@
+//! Evaluating models on recordings: every tracking segment (valid.txt) is tracked from zero
+//! state and the gait classified from the tracked centres (end to end); every gait segment
+//! (gait_valid.txt) is also classified from the annotated centres. Tracking counts the frames
+//! whose two annotated centres lie inside the box; gait counts the frames with a gait label
+//! inside a gait segment.
+
+use crate::metrics::{
+    gait_summary, leg_errors, swapped, tracking_summary, GaitSummary, TrackingSummary,
+};
+use dataset::{read_recording, Recording};
+use geom::Raster;
+use infer::{Models, RuntimeOptions};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The metrics of one recording, or of all together.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingReport {
+    /// Tracking accuracy.
+    pub tracking: TrackingSummary,
+    /// Gait from the tracked centres.
+    pub gait: GaitSummary,
+    /// Gait from the annotated centres.
+    pub gait_from_annotations: GaitSummary,
+}
+
+/// The evaluation's JSON: all recordings together, and per recording when asked.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Over all recordings.
+    #[serde(flatten)]
+    pub all: RecordingReport,
+    /// Per recording (folder name), when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub per_recording: Option<BTreeMap<String, RecordingReport>>,
+}
+
+/// The frames counted for one recording, before summarising.
+#[derive(Default)]
+struct Tally {
+    errors: Vec<f64>,
+    swaps: Vec<bool>,
+    gait_pred: Vec<usize>,
+    gait_true: Vec<usize>,
+    annotated_pred: Vec<usize>,
+    annotated_true: Vec<usize>,
+}
+
+impl Tally {
+    fn extend(&mut self, other: &Tally) {
+        self.errors.extend(&other.errors);
+        self.swaps.extend(&other.swaps);
+        self.gait_pred.extend(&other.gait_pred);
+        self.gait_true.extend(&other.gait_true);
+        self.annotated_pred.extend(&other.annotated_pred);
+        self.annotated_true.extend(&other.annotated_true);
+    }
+
+    fn report(&self) -> RecordingReport {
+        RecordingReport {
+            tracking: tracking_summary(&self.errors, &self.swaps),
+            gait: gait_summary(&self.gait_pred, &self.gait_true),
+            gait_from_annotations: gait_summary(&self.annotated_pred, &self.annotated_true),
+        }
+    }
+}
+
+/// Per frame, the gait code if it lies inside a gait segment, else 0.
+fn gait_codes(rec: &Recording) -> Vec<u8> {
+    let mut codes = vec![0u8; rec.frames()];
+    if let Some(gait) = &rec.gait {
+        for s in &rec.gait_segments {
+            codes[s.start..=s.end].copy_from_slice(&gait[s.start..=s.end]);
+        }
+    }
+    codes
+}
+
+/// Index of the largest value (the first on ties).
+fn argmax(v: &[f32; 4]) -> usize {
+    let mut best = 0;
+    for i in 1..4 {
+        if v[i] > v[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// Evaluates the models of `models_dir` on the recordings named by `dirs` (recording folders or
+/// folders of recordings), tracking on `threads` threads.
+pub fn evaluate(
+    dirs: &[PathBuf],
+    models_dir: &Path,
+    options: &RuntimeOptions,
+    per_recording: bool,
+    threads: usize,
+) -> Result<Report, Box<dyn std::error::Error + Send + Sync>> {
+    let mut recordings = Vec::new();
+    for dir in dirs {
+        for path in dataset::find_recordings(dir)? {
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            recordings.push((name, read_recording(&path)?));
+        }
+    }
+    let raster = Raster::default();
+    let mut owners = Vec::new();
+    let mut segments: Vec<Vec<&[[f32; 2]]>> = Vec::new();
+    for (r, (_, rec)) in recordings.iter().enumerate() {
+        for s in &rec.segments {
+            owners.push((r, *s));
+            segments.push((s.start..=s.end).map(|i| rec.frame_points(i)).collect());
+        }
+    }
+    let tracks = infer::track_segments(models_dir, raster, options, &segments, threads)?;
+    let mut models = Models::load_for(models_dir, raster, options)?;
+    let mut tallies: Vec<Tally> = recordings.iter().map(|_| Tally::default()).collect();
+    let codes: Vec<Vec<u8>> = recordings.iter().map(|(_, rec)| gait_codes(rec)).collect();
+    for ((r, seg), track) in owners.iter().zip(&tracks) {
+        let rec = &recordings[*r].1;
+        let tally = &mut tallies[*r];
+        for (k, frame) in (seg.start..=seg.end).enumerate() {
+            let truth = &rec.centers[frame];
+            let inside = [(truth[0], truth[1]), (truth[2], truth[3])]
+                .iter()
+                .all(|&(x, y)| {
+                    raster
+                        .bbox
+                        .contains_with_margin(f64::from(x), f64::from(y), 0.0)
+                });
+            if inside {
+                tally.errors.extend(leg_errors(&track.decoded[k], truth));
+                tally.swaps.push(swapped(&track.decoded[k], truth));
+            }
+            let code = codes[*r][frame];
+            if code > 0 {
+                tally.gait_pred.push(argmax(&track.gait_logits[k]));
+                tally.gait_true.push(usize::from(code) - 1);
+            }
+        }
+    }
+    for (r, (_, rec)) in recordings.iter().enumerate() {
+        for s in &rec.gait_segments {
+            let logits = models.gait_logits(&rec.centers[s.start..=s.end])?;
+            for (k, frame) in (s.start..=s.end).enumerate() {
+                let code = codes[r][frame];
+                if code > 0 {
+                    tallies[r].annotated_pred.push(argmax(&logits[k]));
+                    tallies[r].annotated_true.push(usize::from(code) - 1);
+                }
+            }
+        }
+    }
+    let mut all = Tally::default();
+    tallies.iter().for_each(|t| all.extend(t));
+    let per_recording = per_recording.then(|| {
+        recordings
+            .iter()
+            .zip(&tallies)
+            .map(|((name, _), t)| (name.clone(), t.report()))
+            .collect()
+    });
+    Ok(Report {
+        all: all.report(),
+        per_recording,
+    })
+}
