@@ -123,10 +123,10 @@ pub fn gait_summary(pred: &[usize], truth: &[usize]) -> GaitSummary {
     }
     let n = truth.len() as f64;
     let (mut acc, mut precision, mut recall, mut f1) = (0.0, 0.0, 0.0, 0.0);
-    for c in 0..4 {
-        let tp = m[c][c] as f64;
-        let support: f64 = m[c].iter().sum::<u64>() as f64;
-        let predicted: f64 = (0..4).map(|r| m[r][c]).sum::<u64>() as f64;
+    for (c, row) in m.iter().enumerate() {
+        let tp = row[c] as f64;
+        let support: f64 = row.iter().sum::<u64>() as f64;
+        let predicted: f64 = m.iter().map(|r| r[c]).sum::<u64>() as f64;
         let p = if predicted > 0.0 { tp / predicted } else { 0.0 };
         let r = if support > 0.0 { tp / support } else { 0.0 };
         let f = if p + r > 0.0 {

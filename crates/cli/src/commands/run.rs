@@ -259,7 +259,7 @@ impl Summary {
     fn scan(&mut self, latency_us: u64) {
         self.scans += 1;
         // Bounded: an hour at 40 Hz is 144,000 values; beyond that keep every tenth.
-        if self.latencies_us.len() < 200_000 || self.scans % 10 == 0 {
+        if self.latencies_us.len() < 200_000 || self.scans.is_multiple_of(10) {
             self.latencies_us.push(latency_us);
         }
     }
