@@ -168,10 +168,10 @@ impl PostProcess {
     }
 
     /// Counts each leg's supporting points, sets the occluded flags and runs the filters.
-    pub fn filter<'a>(
+    pub fn filter(
         &mut self,
         time_ms: f64,
-        points: impl Iterator<Item = &'a [f64; 2]>,
+        points: impl Iterator<Item = [f64; 2]>,
         confidence: [f32; 2],
         frame: &mut Frame,
     ) {

@@ -49,6 +49,9 @@ struct Step {
 // moving the struct to another thread moves their owners with it, and ONNX Runtime sessions may
 // be used from any thread (one call at a time, which `&mut self` guarantees).
 unsafe impl Send for Step {}
+// SAFETY: the pointers are only read in `Graph::step`, which takes `&mut self`; nothing reachable
+// through a shared reference touches them.
+unsafe impl Sync for Step {}
 
 impl std::fmt::Debug for Graph {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -140,6 +143,11 @@ impl Graph {
             s.copy_from_slice(t.extract_tensor().1);
         }
         Ok(self.step.output.extract_tensor().1)
+    }
+
+    /// The output of the last [`Graph::step`] (zeros before the first).
+    pub fn last_output(&self) -> &[f32] {
+        self.step.output.extract_tensor().1
     }
 
     /// Runs `frames` frames (`input.len() == frames · frame_in`) in one call from `state`, which

@@ -40,7 +40,7 @@ pub mod state;
 pub use error::Error;
 pub use frame::{Frame, Gait, Leg, Legs, OcclusionConfig};
 pub use kalman::{FilterConfig, LegFilter};
-pub use offline::{track_segments, SegmentTrack};
+pub use offline::{frames_of, track_segments, SegmentTrack};
 pub use pipeline::{Pipeline, PipelineConfig, ScanInput, StageTimes, STAGES};
 
 pub use models::{resolve_models_dir, Models};

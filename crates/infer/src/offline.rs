@@ -3,8 +3,9 @@
 //! calls); segments are independent (each starts from zero state), so several run in parallel,
 //! one model instance and one thread each.
 
-use crate::frame::Frame;
+use crate::frame::{gait_of, Frame, PostProcess};
 use crate::models::Models;
+use crate::pipeline::PipelineConfig;
 use crate::runtime::RuntimeOptions;
 use crate::Error;
 use geom::{LabelGrid, Raster};
@@ -53,7 +54,7 @@ impl Models {
         let mut images = Vec::new();
         let mut out = SegmentTrack::default();
         let mut frame = Frame::default();
-        let post = crate::frame::PostProcess::new(grid, Default::default(), Default::default());
+        let post = PostProcess::new(grid, Default::default(), Default::default());
         for chunk in frames.chunks(CHUNK) {
             rasterize_frames(&self.raster, chunk, &mut images);
             let grids = self.tracker.run_frames(&images, &mut state)?;
@@ -78,6 +79,46 @@ impl Models {
         }
         Ok(out)
     }
+}
+
+/// The per-scan frames of a segment tracked in batch: the filters and occlusion flags of the
+/// live pipeline run over the batch outputs, frame `k` at `k · period_ms`, all in `segment`.
+/// `frames` are the segment's points (the ones `track` was computed from). `latency_us` is 0.
+pub fn frames_of(
+    track: &SegmentTrack,
+    frames: &[&[[f32; 2]]],
+    period_ms: f64,
+    segment: u64,
+    raster: &Raster,
+    config: &PipelineConfig,
+) -> Vec<Frame> {
+    let grid = LabelGrid {
+        bbox: raster.bbox,
+        ..LabelGrid::default()
+    };
+    let mut post = PostProcess::new(grid, config.occlusion, config.filter);
+    let mut out = Vec::with_capacity(frames.len());
+    for (k, points) in frames.iter().enumerate() {
+        let time_ms = k as f64 * period_ms;
+        let mut frame = Frame {
+            decoded: track.decoded[k],
+            timestamp_ms: time_ms.round() as u64,
+            segment,
+            gait: gait_of(&track.gait_logits[k]),
+            ..Frame::default()
+        };
+        let pts = points
+            .iter()
+            .filter(|p| !geom::is_no_point(f64::from(p[0]), f64::from(p[1])))
+            .map(|p| [f64::from(p[0]), f64::from(p[1])]);
+        post.filter(time_ms, pts, track.confidence[k], &mut frame);
+        frame.points_in_box = points
+            .iter()
+            .filter(|p| raster.cell(f64::from(p[0]), f64::from(p[1])).is_some())
+            .count();
+        out.push(frame);
+    }
+    out
 }
 
 /// Tracks every segment (each a list of frames' points) from zero state on `threads` threads,

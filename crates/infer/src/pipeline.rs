@@ -129,6 +129,16 @@ impl Pipeline {
         &self.times
     }
 
+    /// The tracker graph's grid (294 values) of the last scan.
+    pub fn last_grid(&self) -> &[f32] {
+        self.models.tracker.last_output()
+    }
+
+    /// The gait graph's logits of the last scan.
+    pub fn last_logits(&self) -> &[f32] {
+        self.models.gait.last_output()
+    }
+
     /// The walker-frame points of the last scan.
     pub fn points(&self) -> &[[f64; 2]] {
         &self.points
@@ -220,8 +230,12 @@ impl Pipeline {
         let frame = &mut self.frame;
         let confidence = self.post.decode(grid, frame);
         mark(3, &mut lap);
-        self.post
-            .filter(time_ms as f64, self.points.iter(), confidence, frame);
+        self.post.filter(
+            time_ms as f64,
+            self.points.iter().copied(),
+            confidence,
+            frame,
+        );
         mark(4, &mut lap);
         self.models.gait.input_mut().copy_from_slice(&frame.decoded);
         let logits = self.models.gait.step(&mut self.state.gait)?;

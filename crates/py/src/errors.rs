@@ -29,6 +29,18 @@ create_exception!(
     "Invalid walker-simulator options."
 );
 
+create_exception!(
+    ltgad,
+    InferenceError,
+    LtgadError,
+    "The inference runtime failed: no ONNX Runtime, models missing, corrupt or mismatched, bad input."
+);
+
+/// An inference-runtime error as a Python `ltgad.InferenceError`.
+pub fn runtime_error(err: infer::Error) -> PyErr {
+    InferenceError::new_err(err.to_string())
+}
+
 /// Adds the exception classes to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -36,6 +48,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DatasetError", py.get_type::<DatasetError>())?;
     m.add("LabelError", py.get_type::<LabelError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("InferenceError", py.get_type::<InferenceError>())?;
     Ok(())
 }
 

@@ -1,6 +1,6 @@
-//! The `ltgad._ltgad` extension module: the project's conventions, LTGAD dataset I/O and the
-//! walker simulator for Python training code. A thin layer: every computation is a call into
-//! `geom`, `dataset` or `walker`; this crate only converts arrays and errors.
+//! The `ltgad._ltgad` extension module: the project's conventions, LTGAD dataset I/O, the
+//! walker simulator and the inference pipeline for Python code. A thin layer: every computation is a call into
+//! `geom`, `dataset`, `walker` or `infer`; this crate only converts arrays and errors.
 #![deny(missing_docs)]
 
 mod arrays;
@@ -9,6 +9,7 @@ mod errors;
 mod frames;
 mod recording;
 mod simulate;
+mod tracker;
 
 use pyo3::prelude::*;
 
@@ -20,5 +21,6 @@ fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     frames::register(m)?;
     recording::register(m)?;
     simulate::register(m)?;
+    tracker::register(m)?;
     Ok(())
 }

@@ -1,4 +1,5 @@
-"""ltgad: the project's conventions, LTGAD dataset I/O and the walker simulator, from Rust.
+"""ltgad: the project's conventions, LTGAD dataset I/O, the walker simulator and the inference
+pipeline (`Tracker`, the same Rust code as `ltgad run`), from Rust.
 
 Every convention (walker frame, 112x112 occupancy raster, 7x7x6 label grid, gait codes, mirror)
 is implemented once in Rust and reached from Python only through these functions, so training,
@@ -14,10 +15,12 @@ from ltgad._ltgad import (
     THESIS_SHIFTS,
     VALUES_PER_CELL,
     DatasetError,
+    InferenceError,
     LabelError,
     LtgadError,
     Recording,
     SimulationError,
+    Tracker,
     cells_to_centers,
     centers_to_cells,
     decode_labels,
@@ -41,10 +44,12 @@ __all__ = [
     "THESIS_SHIFTS",
     "VALUES_PER_CELL",
     "DatasetError",
+    "InferenceError",
     "LabelError",
     "LtgadError",
     "Recording",
     "SimulationError",
+    "Tracker",
     "cells_to_centers",
     "centers_to_cells",
     "decode_labels",

@@ -1,0 +1,213 @@
+//! The pipeline's contract: state carried and reset as specified, bad scans refused without
+//! side effects, velocities of a leg moving at a known speed.
+
+mod common;
+
+use infer::{Error, Frame, Pipeline, PipelineConfig, ScanInput};
+use walker::{Options, Walk};
+
+/// `n` scans of a simulated walk (ranges, sensor time) and its geometry.
+fn walk_scans(n: usize, seed: u64) -> (geom::ScanGeometry, u32, Vec<(Vec<u32>, u64)>) {
+    let mut walk = Walk::new(&Options {
+        seed,
+        crop_to_box: false,
+        ..Options::default()
+    })
+    .unwrap();
+    let mut out = Vec::new();
+    for _ in 0..n {
+        let mut ranges = vec![0u32; walk.beam_count()];
+        let truth = walk.next_scan(&mut ranges).unwrap();
+        out.push((ranges, truth.time_ms as u64));
+    }
+    (*walk.geometry(), walk.first_step(), out)
+}
+
+fn push(
+    p: &mut Pipeline,
+    g: &geom::ScanGeometry,
+    first: u32,
+    scan: &(Vec<u32>, u64),
+) -> (Frame, Vec<f32>) {
+    let input = ScanInput {
+        ranges_mm: &scan.0,
+        first_step: first,
+        last_step: first + scan.0.len() as u32 - 1,
+        cluster: 1,
+        sensor_time_ms: scan.1,
+        host_time_ns: 0,
+    };
+    let frame = *p.push_scan(g, &input).unwrap();
+    (frame, p.last_grid().to_vec())
+}
+
+fn pipeline() -> Pipeline {
+    Pipeline::new(common::models(), PipelineConfig::default()).unwrap()
+}
+
+#[test]
+fn state_is_carried_copied_and_reset() {
+    let (g, first, scans) = walk_scans(60, 7);
+    let mut a = pipeline();
+    let mut saved = None;
+    let mut a_out = Vec::new();
+    for (i, s) in scans.iter().enumerate() {
+        a_out.push(push(&mut a, &g, first, s).1);
+        if i == 29 {
+            saved = Some(a.state().clone());
+        }
+    }
+    assert!(!a.state().tracker.is_zero() && !a.state().gait.is_zero());
+
+    // A second pipeline given the saved state continues exactly like the first.
+    let mut b = pipeline();
+    b.set_state(saved.unwrap()).unwrap();
+    for (i, s) in scans.iter().enumerate().skip(30) {
+        assert_eq!(push(&mut b, &g, first, s).1, a_out[i], "frame {i}");
+    }
+
+    // From zero state the same scan gives another grid: the state matters.
+    let mut fresh = pipeline();
+    let late = push(&mut fresh, &g, first, &scans[45]).1;
+    let diff = late
+        .iter()
+        .zip(&a_out[45])
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0f32, f32::max);
+    assert!(diff > 1e-3, "carried and zero state agree to {diff}");
+
+    // A reset is a fresh start: same outputs as a new pipeline, next segment, zero state.
+    a.reset();
+    assert_eq!(a.segment(), 1);
+    assert!(a.state().tracker.is_zero() && a.state().gait.is_zero());
+    let mut c = pipeline();
+    for s in &scans[..10] {
+        let (fa, ga) = push(&mut a, &g, first, s);
+        let (fc, gc) = push(&mut c, &g, first, s);
+        assert_eq!(ga, gc);
+        assert_eq!((fa.segment, fc.segment), (1, 0));
+        assert_eq!(fa.legs, fc.legs);
+    }
+    let wrong = b.set_state(infer::State {
+        tracker: infer::RecurrentState {
+            tensors: vec![vec![0.0; 3]],
+        },
+        gait: b.state().gait.clone(),
+    });
+    assert!(matches!(wrong, Err(Error::Input(_))));
+}
+
+#[test]
+fn bad_scans_are_refused_and_change_nothing() {
+    let (g, first, scans) = walk_scans(12, 3);
+    let mut a = pipeline();
+    let mut b = pipeline();
+    for s in &scans[..5] {
+        push(&mut a, &g, first, s);
+        push(&mut b, &g, first, s);
+    }
+    let short = &scans[5].0[..100];
+    let err = a
+        .push_scan(
+            &g,
+            &ScanInput {
+                ranges_mm: short,
+                first_step: first,
+                last_step: first + scans[5].0.len() as u32 - 1,
+                cluster: 1,
+                sensor_time_ms: scans[5].1,
+                host_time_ns: 0,
+            },
+        )
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::BeamCount {
+                expected: 682,
+                found: 100,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let outside = a.push_scan(
+        &g,
+        &ScanInput {
+            ranges_mm: &scans[5].0,
+            first_step: 0,
+            last_step: scans[5].0.len() as u32 - 1,
+            cluster: 1,
+            sensor_time_ms: scans[5].1,
+            host_time_ns: 0,
+        },
+    );
+    assert!(
+        matches!(outside, Err(Error::BeamCount { .. })),
+        "steps before AMIN"
+    );
+    for s in &scans[5..] {
+        assert_eq!(push(&mut a, &g, first, s).1, push(&mut b, &g, first, s).1);
+    }
+}
+
+#[test]
+fn no_points_nan_and_infinite_points_are_handled() {
+    let mut p = pipeline();
+    let f = *p.push_points(&[], 0, 0).unwrap();
+    assert!(
+        f.legs.right.occluded && f.legs.left.occluded,
+        "no support without points"
+    );
+    assert_eq!(f.points_in_box, 0);
+    assert!(f.gait.probabilities.iter().all(|x| x.is_finite()));
+    let junk = [
+        [f64::NAN, 0.5],
+        [f64::INFINITY, 0.6],
+        [0.0, 0.0],
+        [0.1, f64::NEG_INFINITY],
+    ];
+    let g = *p.push_points(&junk, 25, 0).unwrap();
+    assert_eq!(g.points_in_box, 0);
+    assert!(g.legs.right.x.is_finite() && g.legs.left.y.is_finite());
+}
+
+/// Points on the near half of a shin of radius `r` centred at `c`, as a laser at the origin sees it.
+fn shin(c: [f64; 2], r: f64, out: &mut Vec<[f64; 2]>) {
+    let bearing = c[0].atan2(c[1]);
+    for k in -8..=8 {
+        let a = bearing + std::f64::consts::PI + f64::from(k) * 0.15;
+        out.push([c[0] + r * a.sin(), c[1] + r * a.cos()]);
+    }
+}
+
+#[test]
+fn velocity_of_legs_moving_at_a_known_speed() {
+    // Both shins walk away from the walker at 0.4 m/s, 25 ms apart, from y = 0.45 to 0.85 m.
+    let mut p = pipeline();
+    let v = 0.4;
+    let mut est = Vec::new();
+    for k in 0..40 {
+        let t = k as f64 * 25.0;
+        let y = 0.45 + v * t / 1000.0;
+        let mut pts = Vec::new();
+        shin([-0.12, y], 0.05, &mut pts);
+        shin([0.12, y + 0.03], 0.05, &mut pts);
+        let f = *p.push_points(&pts, t as u64, 0).unwrap();
+        assert!(
+            !f.legs.right.occluded && !f.legs.left.occluded,
+            "frame {k}: {f:?}"
+        );
+        assert!(
+            f.legs.right.x < 0.0 && f.legs.left.x > 0.0,
+            "identity: {f:?}"
+        );
+        est.push((f.legs.right.vy + f.legs.left.vy) / 2.0);
+    }
+    let tail = &est[15..];
+    let mean = tail.iter().sum::<f64>() / tail.len() as f64;
+    assert!(
+        (mean - v).abs() <= 0.05 * v,
+        "mean vy {mean} vs {v}: {est:?}"
+    );
+}

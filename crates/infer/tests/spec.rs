@@ -1,0 +1,136 @@
+//! The runtime refuses models that do not match it, naming the field, and never panics on a
+//! broken model directory.
+
+mod common;
+
+use common::models_copy;
+use infer::{Error, Models, RuntimeOptions};
+use serde_json::Value;
+use std::path::Path;
+
+fn edit(dir: &Path, f: impl FnOnce(&mut Value)) {
+    let path = dir.join("model-spec.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("NaN", "null");
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    f(&mut v);
+    std::fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+}
+
+fn load_err(dir: &Path) -> Error {
+    Models::load(dir, &RuntimeOptions::default()).expect_err("must be refused")
+}
+
+#[test]
+fn spec_mismatches_name_the_field() {
+    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+        ("raster.size", Box::new(|v| v["raster"]["size"] = 96.into())),
+        (
+            "raster.box",
+            Box::new(|v| v["raster"]["box"][3] = 1.5.into()),
+        ),
+        ("grid.cells", Box::new(|v| v["grid"]["cells"] = 8.into())),
+        (
+            "grid.values",
+            Box::new(|v| v["grid"]["values"] = 300.into()),
+        ),
+        (
+            "gait_states",
+            Box::new(|v| v["gait_states"][0] = "RDS".into()),
+        ),
+        (
+            "tracker.output.shape",
+            Box::new(|v| v["tracker"]["output"]["shape"][1] = 300.into()),
+        ),
+        (
+            "tracker.input.dtype",
+            Box::new(|v| v["tracker"]["input"]["dtype"] = "float16".into()),
+        ),
+        (
+            "gait.input.shape",
+            Box::new(|v| v["gait"]["input"]["shape"][1] = 6.into()),
+        ),
+        (
+            "tracker.sha256",
+            Box::new(|v| v["tracker"]["sha256"] = "00".repeat(32).into()),
+        ),
+        ("version", Box::new(|v| v["version"] = 2.into())),
+    ];
+    for (field, change) in cases {
+        let dir = models_copy("field");
+        edit(&dir, change);
+        let err = load_err(&dir);
+        match &err {
+            Error::SpecMismatch { field: f, .. } => assert_eq!(f, field, "{err}"),
+            other => panic!("{field}: expected a mismatch, got {other}"),
+        }
+        assert!(err.to_string().contains(&format!("`{field}`")), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
+fn graph_names_are_checked_against_the_file() {
+    let dir = models_copy("names");
+    edit(&dir, |v| {
+        v["tracker"]["state"][0]["input"] = "hidden_in".into()
+    });
+    let err = load_err(&dir);
+    assert!(
+        matches!(&err, Error::SpecMismatch { field, .. } if field == "tracker.inputs"),
+        "{err}"
+    );
+    assert!(
+        err.to_string().contains("hidden_in") && err.to_string().contains("h_in"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn missing_fields_files_and_corrupt_graphs_are_errors() {
+    let dir = models_copy("broken");
+    edit(&dir, |v| {
+        v["gait"].as_object_mut().unwrap().remove("file");
+    });
+    let err = load_err(&dir);
+    assert!(
+        matches!(err, Error::SpecSyntax { .. }) && err.to_string().contains("`gait.file`"),
+        "{err}"
+    );
+
+    let dir = models_copy("missing");
+    std::fs::remove_file(dir.join("gait.onnx")).unwrap();
+    let err = load_err(&dir);
+    assert!(
+        matches!(err, Error::Io { .. }) && err.to_string().contains("gait.onnx"),
+        "{err}"
+    );
+
+    // A corrupt graph whose recorded hash was updated to match: ONNX Runtime refuses it.
+    let dir = models_copy("corrupt");
+    let path = dir.join("gait.onnx");
+    let mut bytes = std::fs::read(&path).unwrap();
+    bytes.truncate(bytes.len() / 3);
+    std::fs::write(&path, &bytes).unwrap();
+    let digest: String =
+        sha2::Digest::finalize(<sha2::Sha256 as sha2::Digest>::new_with_prefix(&bytes))
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+    edit(&dir, |v| v["gait"]["sha256"] = digest.into());
+    let err = load_err(&dir);
+    assert!(
+        matches!(err, Error::Ort { .. }) && err.to_string().contains("gait.onnx"),
+        "{err}"
+    );
+
+    std::fs::write(dir.join("model-spec.json"), "{\"format\": ").unwrap();
+    let err = load_err(&dir);
+    assert!(err.to_string().contains("not valid JSON"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let err = infer::resolve_models_dir(Some(Path::new("/nonexistent/models"))).unwrap_err();
+    assert!(err.to_string().contains("/nonexistent/models"), "{err}");
+}

@@ -1,0 +1,408 @@
+//! `ltgad.Tracker`: the runtime's inference pipeline (the same Rust code as `ltgad run`), frame
+//! by frame or over a whole recording in batch mode, with its recurrent state readable and
+//! settable. The GIL is released while the models run.
+
+use crate::errors::runtime_error;
+use crate::recording::Recording;
+use infer::{
+    Frame, Models, Pipeline, PipelineConfig, RecurrentState, RuntimeOptions, ScanInput, State,
+};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// Frame period assumed when `push` is given no time: 25 ms (40 Hz).
+const DEFAULT_PERIOD_MS: u64 = 25;
+
+/// The inference pipeline over the models of a directory.
+#[pyclass(module = "ltgad", name = "Tracker")]
+pub struct Tracker {
+    pipeline: Pipeline,
+    dir: PathBuf,
+    options: RuntimeOptions,
+    next_ms: u64,
+}
+
+/// `libonnxruntime.so*` of the `onnxruntime` package importable from this interpreter, if any.
+fn python_onnxruntime(py: Python<'_>) -> Option<PathBuf> {
+    let spec = py
+        .import("importlib.util")
+        .ok()?
+        .call_method1("find_spec", ("onnxruntime",))
+        .ok()?;
+    if spec.is_none() {
+        return None;
+    }
+    let locations: Vec<String> = spec
+        .getattr("submodule_search_locations")
+        .ok()?
+        .extract()
+        .ok()?;
+    locations.iter().find_map(|dir| {
+        let capi = PathBuf::from(dir).join("capi");
+        let mut libs: Vec<PathBuf> = std::fs::read_dir(&capi)
+            .ok()?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("libonnxruntime.so"))
+            })
+            .collect();
+        libs.sort();
+        libs.pop()
+    })
+}
+
+fn leg_dict<'py>(py: Python<'py>, leg: &infer::Leg) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("x", leg.x)?;
+    d.set_item("y", leg.y)?;
+    d.set_item("vx", leg.vx)?;
+    d.set_item("vy", leg.vy)?;
+    d.set_item("confidence", leg.confidence)?;
+    d.set_item("occluded", leg.occluded)?;
+    Ok(d)
+}
+
+/// A frame as the dict of `ltgad run --format jsonl`, plus `decoded` (the tracker's centres).
+fn frame_dict<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyDict>> {
+    let legs = PyDict::new(py);
+    legs.set_item("right", leg_dict(py, &f.legs.right)?)?;
+    legs.set_item("left", leg_dict(py, &f.legs.left)?)?;
+    let gait = PyDict::new(py);
+    gait.set_item("phase", f.gait.phase)?;
+    gait.set_item("code", f.gait.code)?;
+    gait.set_item("probabilities", f.gait.probabilities.to_vec())?;
+    let d = PyDict::new(py);
+    d.set_item("timestamp_ms", f.timestamp_ms)?;
+    d.set_item("host_time_ns", f.host_time_ns)?;
+    d.set_item("segment", f.segment)?;
+    d.set_item("legs", legs)?;
+    d.set_item("gait", gait)?;
+    d.set_item("latency_us", f.latency_us)?;
+    d.set_item("decoded", f.decoded.to_vec())?;
+    d.set_item("points_in_box", f.points_in_box)?;
+    Ok(d)
+}
+
+fn state_list<'py>(py: Python<'py>, s: &RecurrentState) -> PyResult<Bound<'py, PyList>> {
+    let arrays: Vec<Bound<'py, PyArray1<f32>>> = s
+        .tensors
+        .iter()
+        .map(|t| PyArray1::from_slice(py, t))
+        .collect();
+    PyList::new(py, arrays)
+}
+
+fn state_from(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<RecurrentState> {
+    let list = obj.get_item(key)?;
+    let tensors: Vec<Vec<f32>> = list.extract()?;
+    Ok(RecurrentState { tensors })
+}
+
+impl Tracker {
+    /// The frame's dict plus the raw `grid` (294) and `gait_logits` (4) of the graphs.
+    fn with_outputs<'py>(&self, py: Python<'py>, frame: &Frame) -> PyResult<Bound<'py, PyDict>> {
+        let d = frame_dict(py, frame)?;
+        d.set_item("grid", PyArray1::from_slice(py, self.pipeline.last_grid()))?;
+        d.set_item(
+            "gait_logits",
+            PyArray1::from_slice(py, self.pipeline.last_logits()),
+        )?;
+        Ok(d)
+    }
+}
+
+#[pymethods]
+impl Tracker {
+    /// Loads the models of `models` (default: `$LTGAD_MODELS`, `./models`) on ONNX Runtime
+    /// (`ort_lib`, else `$ORT_DYLIB_PATH`, else this interpreter's `onnxruntime` package, else
+    /// the runtime's own search).
+    #[new]
+    #[pyo3(signature = (models=None, ort_lib=None, upside_down=false, yaw=0.0))]
+    fn new(
+        py: Python<'_>,
+        models: Option<PathBuf>,
+        ort_lib: Option<PathBuf>,
+        upside_down: bool,
+        yaw: f64,
+    ) -> PyResult<Tracker> {
+        let library = ort_lib.or_else(|| {
+            std::env::var_os("ORT_DYLIB_PATH")
+                .is_none()
+                .then(|| python_onnxruntime(py))
+                .flatten()
+        });
+        let options = RuntimeOptions { library };
+        let dir = infer::resolve_models_dir(models.as_deref()).map_err(runtime_error)?;
+        let loaded = py
+            .detach(|| Models::load(&dir, &options))
+            .map_err(runtime_error)?;
+        let config = PipelineConfig {
+            mounting: geom::Mounting {
+                upside_down,
+                yaw,
+                offset: [0.0, 0.0],
+            },
+            ..PipelineConfig::default()
+        };
+        Ok(Tracker {
+            pipeline: Pipeline::new(loaded, config).map_err(runtime_error)?,
+            dir,
+            options,
+            next_ms: 0,
+        })
+    }
+
+    /// Runs one frame of walker-frame points, float (N, 2) metres (NaN and (0, 0) rows are no
+    /// points) taken at `time_ms` (default: 25 ms after the previous frame). Returns the frame
+    /// (the JSON object of `ltgad run --format jsonl`) plus `decoded`, `points_in_box`, and the
+    /// graphs' raw `grid` and `gait_logits`.
+    #[pyo3(signature = (points, time_ms=None))]
+    fn push<'py>(
+        &mut self,
+        py: Python<'py>,
+        points: PyReadonlyArray2<'py, f64>,
+        time_ms: Option<u64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let view = points.as_array();
+        if view.ncols() != 2 {
+            return Err(PyValueError::new_err(format!(
+                "points: expected shape (N, 2), got {:?}",
+                view.shape()
+            )));
+        }
+        let pts: Vec<[f64; 2]> = view.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+        let t = time_ms.unwrap_or(self.next_ms);
+        self.next_ms = t + DEFAULT_PERIOD_MS;
+        let pipeline = &mut self.pipeline;
+        let frame = py
+            .detach(|| pipeline.push_points(&pts, t, 0).copied())
+            .map_err(runtime_error)?;
+        self.with_outputs(py, &frame)
+    }
+
+    /// Runs one raw scan of `sensor`: `ranges_mm` (one value per cluster of steps from
+    /// `first_step`, default the model's AMIN; values outside [DMIN, DMAX], NaN, infinite or
+    /// negative are no returns) at sensor time `time_ms`. Returns the frame.
+    #[pyo3(signature = (ranges_mm, time_ms=None, sensor="UBG-04LX-F01", first_step=None, cluster=1))]
+    fn push_scan<'py>(
+        &mut self,
+        py: Python<'py>,
+        ranges_mm: Vec<f64>,
+        time_ms: Option<u64>,
+        sensor: &str,
+        first_step: Option<u32>,
+        cluster: u32,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let params = model.parameters();
+        let geometry = geom::ScanGeometry::from(&params);
+        let ranges: Vec<u32> = ranges_mm
+            .iter()
+            .map(|&r| {
+                if r.is_finite() && r >= 0.0 && r <= f64::from(u32::MAX) {
+                    r as u32
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let first = first_step.unwrap_or(params.amin);
+        let cluster = cluster.max(1);
+        let last = first + (ranges.len() as u32).saturating_sub(1) * cluster + cluster - 1;
+        let t = time_ms.unwrap_or(self.next_ms);
+        self.next_ms = t + DEFAULT_PERIOD_MS;
+        let scan = ScanInput {
+            ranges_mm: &ranges,
+            first_step: first,
+            last_step: last.min(params.amax.max(first)),
+            cluster,
+            sensor_time_ms: t,
+            host_time_ns: 0,
+        };
+        let pipeline = &mut self.pipeline;
+        let frame = py
+            .detach(|| pipeline.push_scan(&geometry, &scan).copied())
+            .map_err(runtime_error)?;
+        self.with_outputs(py, &frame)
+    }
+
+    /// Starts a new segment: zero recurrent state, filters restarted, `segment` + 1.
+    fn reset(&mut self) {
+        self.pipeline.reset();
+    }
+
+    /// The segment the next frame belongs to.
+    #[getter]
+    fn segment(&self) -> u64 {
+        self.pipeline.segment()
+    }
+
+    /// The recurrent state: `{"tracker": [h, c], "gait": [h, c]}` as float32 arrays (copies).
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.pipeline.state();
+        let d = PyDict::new(py);
+        d.set_item("tracker", state_list(py, &s.tracker)?)?;
+        d.set_item("gait", state_list(py, &s.gait)?)?;
+        Ok(d)
+    }
+
+    /// Replaces the recurrent state with one of the form `state` returns.
+    #[setter]
+    fn set_state(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let state = State {
+            tracker: state_from(value, "tracker")?,
+            gait: state_from(value, "gait")?,
+        };
+        self.pipeline.set_state(state).map_err(runtime_error)
+    }
+
+    /// The model spec (`model-spec.json`) as a dict.
+    #[getter]
+    fn spec<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self.pipeline.models().spec.document.to_string();
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// Tracks a whole recording in batch mode, every tracking segment from zero state on
+    /// `threads` threads (frames 25 ms apart). Returns arrays over all frames: `decoded` (F, 4),
+    /// `centers` (F, 4) and `velocities` (F, 4) filtered (NaN outside segments), `confidence`
+    /// (F, 2), `occluded` (F, 2) bool, `gait_code` (F,) uint8 (0 outside segments),
+    /// `probabilities` (F, 4), `gait_logits` (F, 4), `segment` (F,) int64 (-1 outside segments).
+    #[pyo3(signature = (recording, threads=2))]
+    fn track<'py>(
+        &self,
+        py: Python<'py>,
+        recording: &Recording,
+        threads: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let rec = &recording.inner;
+        let raster = self.pipeline.models().raster;
+        let config = *self.pipeline.config();
+        let (dir, options) = (&self.dir, &self.options);
+        let per_segment = py
+            .detach(|| {
+                let segments: Vec<Vec<&[[f32; 2]]>> = rec
+                    .segments
+                    .iter()
+                    .map(|s| (s.start..=s.end).map(|i| rec.frame_points(i)).collect())
+                    .collect();
+                let tracks = infer::track_segments(dir, raster, options, &segments, threads)?;
+                Ok::<_, infer::Error>(
+                    tracks
+                        .iter()
+                        .zip(&segments)
+                        .enumerate()
+                        .map(|(k, (t, pts))| {
+                            (
+                                infer::frames_of(
+                                    t,
+                                    pts,
+                                    DEFAULT_PERIOD_MS as f64,
+                                    k as u64,
+                                    &raster,
+                                    &config,
+                                ),
+                                t.gait_logits.clone(),
+                            )
+                        })
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .map_err(runtime_error)?;
+        let n = rec.frames();
+        let mut decoded = vec![f32::NAN; n * 4];
+        let mut centers = vec![f64::NAN; n * 4];
+        let mut velocities = vec![f64::NAN; n * 4];
+        let mut confidence = vec![f32::NAN; n * 2];
+        let mut occluded = vec![false; n * 2];
+        let mut code = vec![0u8; n];
+        let mut probabilities = vec![f32::NAN; n * 4];
+        let mut logits = vec![f32::NAN; n * 4];
+        let mut segment = vec![-1i64; n];
+        for (s, (frames, seg_logits)) in rec.segments.iter().zip(&per_segment) {
+            for (k, f) in frames.iter().enumerate() {
+                let i = s.start + k;
+                decoded[4 * i..4 * i + 4].copy_from_slice(&f.decoded);
+                let legs = [f.legs.right, f.legs.left];
+                for (j, l) in legs.iter().enumerate() {
+                    centers[4 * i + 2 * j] = l.x;
+                    centers[4 * i + 2 * j + 1] = l.y;
+                    velocities[4 * i + 2 * j] = l.vx;
+                    velocities[4 * i + 2 * j + 1] = l.vy;
+                    confidence[2 * i + j] = l.confidence;
+                    occluded[2 * i + j] = l.occluded;
+                }
+                code[i] = f.gait.code;
+                probabilities[4 * i..4 * i + 4].copy_from_slice(&f.gait.probabilities);
+                logits[4 * i..4 * i + 4].copy_from_slice(&seg_logits[k]);
+                segment[i] = f.segment as i64;
+            }
+        }
+        let d = PyDict::new(py);
+        d.set_item("decoded", PyArray1::from_vec(py, decoded).reshape([n, 4])?)?;
+        d.set_item("centers", PyArray1::from_vec(py, centers).reshape([n, 4])?)?;
+        d.set_item(
+            "velocities",
+            PyArray1::from_vec(py, velocities).reshape([n, 4])?,
+        )?;
+        d.set_item(
+            "confidence",
+            PyArray1::from_vec(py, confidence).reshape([n, 2])?,
+        )?;
+        d.set_item(
+            "occluded",
+            PyArray1::from_vec(py, occluded).reshape([n, 2])?,
+        )?;
+        d.set_item("gait_code", PyArray1::from_vec(py, code))?;
+        d.set_item(
+            "probabilities",
+            PyArray1::from_vec(py, probabilities).reshape([n, 4])?,
+        )?;
+        d.set_item(
+            "gait_logits",
+            PyArray1::from_vec(py, logits).reshape([n, 4])?,
+        )?;
+        d.set_item("segment", PyArray1::from_vec(py, segment))?;
+        Ok(d)
+    }
+
+    /// Gait logits (F, 4) float32 of a sequence of centres (F, 4) `x_r, y_r, x_l, y_l` (m) from
+    /// zero state, on this tracker's gait graph.
+    fn gait_logits<'py>(
+        &self,
+        py: Python<'py>,
+        centers: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let view = centers.as_array();
+        if view.ncols() != 4 {
+            return Err(PyValueError::new_err(format!(
+                "centers: expected shape (F, 4), got {:?}",
+                view.shape()
+            )));
+        }
+        let c: Vec<[f32; 4]> = view
+            .rows()
+            .into_iter()
+            .map(|r| [r[0], r[1], r[2], r[3]])
+            .collect();
+        let (dir, options, raster) = (&self.dir, &self.options, self.pipeline.models().raster);
+        let logits = py
+            .detach(|| Models::load_for(dir, raster, options)?.gait_logits(&c))
+            .map_err(runtime_error)?;
+        let n = logits.len();
+        let flat: Vec<f32> = logits.into_iter().flatten().collect();
+        Ok(PyArray1::from_vec(py, flat).reshape([n, 4])?.into_any())
+    }
+}
+
+/// Adds the class to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Tracker>()
+}
