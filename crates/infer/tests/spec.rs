@@ -18,13 +18,16 @@ fn edit(dir: &Path, f: impl FnOnce(&mut Value)) {
     std::fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
 }
 
+/// One change to a spec.
+type Edit = Box<dyn Fn(&mut Value)>;
+
 fn load_err(dir: &Path) -> Error {
     Models::load(dir, &RuntimeOptions::default()).expect_err("must be refused")
 }
 
 #[test]
 fn spec_mismatches_name_the_field() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         ("raster.size", Box::new(|v| v["raster"]["size"] = 96.into())),
         (
             "raster.box",
