@@ -14,7 +14,8 @@ use std::path::{Path, PathBuf};
 pub const MODELS_ENV: &str = "LTGAD_MODELS";
 
 /// The model directory to use: `flag` if given, else `$LTGAD_MODELS`, else `./models`, else
-/// `models` beside the executable. The first that holds a `model-spec.json` wins (a `flag` or
+/// `models` beside the executable or in one of its parent folders (so `target/release/ltgad`
+/// finds the repository's models from anywhere). The first that holds a `model-spec.json` wins (a `flag` or
 /// `$LTGAD_MODELS` naming a folder without one is an error, not skipped).
 pub fn resolve_models_dir(flag: Option<&Path>) -> Result<PathBuf, Error> {
     let explicit = flag.map(Path::to_path_buf).or_else(|| {
@@ -36,7 +37,7 @@ pub fn resolve_models_dir(flag: Option<&Path>) -> Result<PathBuf, Error> {
         .ok()
         .and_then(|e| e.parent().map(Path::to_path_buf))
     {
-        tried.push(exe_dir.join("models"));
+        tried.extend(exe_dir.ancestors().map(|d| d.join("models")));
     }
     tried
         .iter()
