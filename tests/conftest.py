@@ -1,6 +1,7 @@
 """Shared fixtures of the cross-language tests."""
 
 import os
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -15,3 +16,11 @@ def real_recordings() -> list[Path]:
     if not REAL_DATA.is_dir():
         pytest.skip(f"real recordings not present at {REAL_DATA}")
     return sorted(p for p in REAL_DATA.iterdir() if (p / "laserpoints.csv").is_file())
+
+
+@pytest.fixture(scope="session")
+def ltgad_bin() -> Path:
+    """The debug build of the `ltgad` command (built here if missing)."""
+    subprocess.run(["cargo", "build", "-q", "--bin", "ltgad"], cwd=REPO, check=True)
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    return target / "debug" / "ltgad"

@@ -3,7 +3,6 @@ loopback TCP, its ranges turned into points by the binding: simulator, driver an
 conventions agree across processes and languages."""
 
 import json
-import os
 import socket
 import subprocess
 from pathlib import Path
@@ -13,14 +12,6 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def ltgad_bin() -> Path:
-    """The debug build of the `ltgad` command (built here if missing)."""
-    subprocess.run(["cargo", "build", "-q", "--bin", "ltgad"], cwd=REPO, check=True)
-    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    return target / "debug" / "ltgad"
 
 
 def free_port() -> int:
