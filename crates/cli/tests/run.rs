@@ -228,3 +228,54 @@ fn run_rejects_two_transports() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_stalled_sensor_is_reported_and_sigterm_stops_cleanly() {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let mut sensor = ltgad()
+        .args(["sim", "sensor", "--tcp", &addr, "--scene", "walker"])
+        .args(["--stall-after", "30", "--stall-ms", "2500"])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    let run = ltgad()
+        .args(["run", "--tcp", &addr])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(4000));
+    let status = Command::new("kill")
+        .args(["-TERM", &run.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = run.wait_with_output().unwrap();
+    let _ = sensor.kill();
+    let _ = sensor.wait();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "SIGTERM ends the run cleanly: {stderr}"
+    );
+    let lines: Vec<&str> = stdout.lines().collect();
+    // Status lines keep coming once a second while no scan arrives, and say so.
+    assert!(lines.len() >= 3, "{stdout}");
+    assert!(!lines[0].contains("STALLED"), "scans flow first: {stdout}");
+    assert!(lines.iter().any(|l| l.contains("STALLED")), "{stdout}");
+    assert!(
+        lines.iter().all(|l| l.contains(" Hz  latency p50")),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("scans in") && stderr.contains("segments"),
+        "summary on stderr: {stderr}"
+    );
+}
