@@ -12,8 +12,11 @@ REAL_DATA = Path(os.environ.get("LTGAD_REAL_DATA", REPO.parent / "shared" / "dat
 
 @pytest.fixture
 def real_recordings() -> list[Path]:
-    """The real LTGAD recordings of this workplace; the test is skipped where they are absent."""
+    """The real LTGAD recordings of this workplace; the test is skipped where they are absent, and
+    fails instead under LTGAD_REQUIRE_REAL_DATA=1."""
     if not REAL_DATA.is_dir():
+        if os.environ.get("LTGAD_REQUIRE_REAL_DATA") == "1":
+            pytest.fail(f"real recordings not present at {REAL_DATA} and LTGAD_REQUIRE_REAL_DATA=1")
         pytest.skip(f"real recordings not present at {REAL_DATA}")
     return sorted(p for p in REAL_DATA.iterdir() if (p / "laserpoints.csv").is_file())
 

@@ -33,6 +33,7 @@ mod read;
 pub mod recording;
 mod segments;
 mod summary;
+pub mod testdata;
 mod write;
 
 pub use discover::find_recordings;

@@ -113,15 +113,10 @@ fn reading_needs_about_the_size_of_the_data() {
 
     // The real recordings start with hundreds of empty frames, which defeats the density estimate
     // for a while: capacity then grows by at least an eighth at a time, so the bound is looser.
-    let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/ltgad-real/p11_2.a");
-    if !real.is_dir() {
-        eprintln!(
-            "note: {} not found; skipping the real-data measurement",
-            real.display()
-        );
+    let Some(root) = dataset::testdata::real_data_dir(env!("CARGO_MANIFEST_DIR")) else {
         return;
-    }
+    };
+    let real = root.join("p11_2.a");
     let before = LIVE.load(Relaxed);
     PEAK.store(before, Relaxed);
     let rec = read_recording(&real).unwrap();

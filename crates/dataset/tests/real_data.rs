@@ -1,23 +1,12 @@
 //! The real LTGAD recordings, where they exist: `$LTGAD_REAL_DATA`, or `../shared/data/ltgad-real`
-//! beside the repository. Each test prints a note and passes when the folder is absent (a fresh
-//! clone elsewhere has no data).
+//! beside the repository. Each test says SKIPPED when the folder is absent, and fails instead under
+//! `LTGAD_REQUIRE_REAL_DATA=1` (set by CI).
 
 use dataset::{read_recording, write_recording, Recording, Summary};
 use std::path::PathBuf;
 
 fn real_recordings() -> Option<Vec<Recording>> {
-    let root = std::env::var_os("LTGAD_REAL_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/ltgad-real")
-        });
-    if !root.is_dir() {
-        eprintln!(
-            "note: {} not found; skipping the real-data test",
-            root.display()
-        );
-        return None;
-    }
+    let root = dataset::testdata::real_data_dir(env!("CARGO_MANIFEST_DIR"))?;
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
         .unwrap()
         .map(|e| e.unwrap().path())
