@@ -24,8 +24,9 @@ pub fn last_scan(now: Duration, scan_rpm: u32) -> u64 {
 /// `AMIN`, values outside `[DMIN, DMAX]`) with the model's no-return code.
 pub fn sanitize(profile: &Profile, ranges: &mut [u32]) {
     let p = &profile.parameters;
+    let geometry = geom::ScanGeometry::from(p);
     for (step, r) in ranges.iter_mut().enumerate() {
-        if (step as u32) < p.amin || !(p.dmin..=p.dmax).contains(r) {
+        if (step as u32) < p.amin || !geometry.is_valid_range(*r) {
             *r = profile.no_return;
         }
     }
@@ -46,13 +47,14 @@ pub fn encode_scan(
     out: &mut Vec<u8>,
 ) {
     let p = &profile.parameters;
+    let geometry = geom::ScanGeometry::from(p);
     let cluster = usize::from(range.cluster.max(1));
     let (start, end) = (usize::from(range.start), usize::from(range.end));
     let mut first = start;
     while first <= end {
         let last = (first + cluster - 1).min(end);
         let best = (first..=last)
-            .filter(|&s| (p.dmin..=p.dmax).contains(&ranges[s]))
+            .filter(|&s| geometry.is_valid_range(ranges[s]))
             .min_by_key(|&s| ranges[s])
             .unwrap_or(first);
         let mut value = ranges[best];

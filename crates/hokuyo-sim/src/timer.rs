@@ -2,8 +2,9 @@
 
 use std::time::Duration;
 
-/// Values of the sensor timer run over `0..TIMER_MODULUS` and wrap (every 16,777.216 s).
-pub const TIMER_MODULUS: u32 = 1 << 24;
+/// Values of the sensor timer run over `0..TIMER_MODULUS` and wrap (every 16,777.216 s): the
+/// driver's [`scip::time::SENSOR_TIME_MODULUS`], the one home of the rule.
+pub const TIMER_MODULUS: u32 = scip::time::SENSOR_TIME_MODULUS as u32;
 
 /// The 24-bit millisecond timer stamped on every scan and read by `TM1` and `II`.
 ///

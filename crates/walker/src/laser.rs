@@ -89,7 +89,8 @@ impl Laser {
                 }
             }
             let mm = (range * 1000.0).round();
-            if mm < f64::from(self.geometry.dmin_mm) || mm > f64::from(self.geometry.dmax_mm) {
+            // `as` saturates (negative and NaN to 0, huge to u32::MAX): all outside [DMIN, DMAX].
+            if !self.geometry.is_valid_range(mm as u32) {
                 continue;
             }
             *value = mm as u32;
