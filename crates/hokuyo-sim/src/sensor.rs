@@ -61,8 +61,8 @@ struct Stream {
     skip: u8,
     /// Scans still to send; `None` for an unlimited (`00`) request.
     remaining: Option<u8>,
-    /// The request line as received; its count field is rewritten in each scan's echo.
-    echo: Vec<u8>,
+    /// The request as received; each scan's echo is it with the remaining count.
+    request: scip::Request,
     /// Number of the next scan to consider.
     next_scan: u64,
     /// Scans still to skip before the next one is sent.

@@ -171,7 +171,7 @@ impl SimSensor {
                     range,
                     skip,
                     remaining: (count > 0).then_some(count),
-                    echo: line.to_vec(),
+                    request: request.clone(),
                     next_scan: last_scan(now, self.profile.parameters.scan_rpm) + 1,
                     skip_left: 0,
                 });
@@ -253,9 +253,17 @@ impl SimSensor {
         stream.skip_left = stream.skip;
         let remaining = stream.remaining.map(|r| r - 1);
         stream.remaining = remaining;
-        let mut echo = stream.echo.clone();
-        let left = remaining.unwrap_or(0);
-        echo[13..15].copy_from_slice(&[b'0' + left / 10, b'0' + left % 10]);
+        // The scan's echo is the request with the count field replaced by the scans still to
+        // come, written by the driver's own request encoder.
+        let mut request = stream.request.clone();
+        if let Command::Stream { count, .. } = &mut request.command {
+            *count = remaining.unwrap_or(0);
+        }
+        let mut echo = Vec::with_capacity(32);
+        request
+            .encode_into(&mut echo)
+            .expect("a parsed stream request with a smaller count encodes");
+        echo.pop(); // the line end
         let (encoding, range) = (stream.encoding, stream.range);
         if remaining == Some(0) {
             self.stream = None;
