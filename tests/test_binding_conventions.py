@@ -1,27 +1,13 @@
 """The binding's raster, label grid, cell units and augmentations (ltgad-geom through pyo3)."""
 
-import importlib.util
-from pathlib import Path
-
 import ltgad
 import numpy as np
 import pytest
-
-
-def load_numpy_reference():
-    """The benchmark's numpy version of the documented mappings (crates/py/bench/bench_binding.py)."""
-    path = Path(__file__).resolve().parent.parent / "crates" / "py" / "bench" / "bench_binding.py"
-    spec = importlib.util.spec_from_file_location("bench_binding", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-REFERENCE = load_numpy_reference()
+from numpy_reference import numpy_batch
 
 
 def numpy_raster(points: np.ndarray) -> np.ndarray:
-    return REFERENCE.numpy_batch(points, np.tile([-0.1, 0.6, 0.1, 0.6], (points.shape[0], 1)))[0]
+    return numpy_batch(points, np.tile([-0.1, 0.6, 0.1, 0.6], (points.shape[0], 1)))[0]
 
 
 def test_constants_describe_the_grid():
@@ -73,7 +59,7 @@ def test_labels_round_trip_within_a_micrometre():
     back, conf = ltgad.decode_labels(grid)
     assert np.abs(back - centers).max() < 1e-6
     np.testing.assert_array_equal(conf, np.ones((500, 2), np.float32))
-    np.testing.assert_allclose(grid, REFERENCE.numpy_batch(np.zeros((500, 0, 2)), centers)[1], atol=1e-6)
+    np.testing.assert_allclose(grid, numpy_batch(np.zeros((500, 0, 2)), centers)[1], atol=1e-6)
     back2, _ = ltgad.decode_labels(grid.reshape(500, 7, 7, 6))
     np.testing.assert_array_equal(back, back2)
 
