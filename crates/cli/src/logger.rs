@@ -27,12 +27,18 @@ impl Log for Stderr {
     fn flush(&self) {}
 }
 
-/// Installs the logger once, at the level `LTGAD_LOG` names (warnings by default).
+/// Installs the logger once, at the level `LTGAD_LOG` names (warnings by default; a value that
+/// is not a level says so on stderr and falls back to warnings).
 pub fn init() {
-    let level = std::env::var("LTGAD_LOG")
-        .ok()
-        .and_then(|v| v.parse::<LevelFilter>().ok())
-        .unwrap_or(LevelFilter::Warn);
+    let level = match std::env::var("LTGAD_LOG") {
+        Ok(v) if !v.is_empty() => v.parse::<LevelFilter>().unwrap_or_else(|_| {
+            eprintln!(
+                "ltgad: warning: LTGAD_LOG={v:?} is not a level (error, warn, info, debug, trace, off); using warn"
+            );
+            LevelFilter::Warn
+        }),
+        _ => LevelFilter::Warn,
+    };
     if log::set_logger(&Stderr).is_ok() {
         log::set_max_level(level);
     }

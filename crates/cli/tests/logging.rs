@@ -52,3 +52,17 @@ fn info_level_shows_client_connections_and_the_default_hides_them() {
     let quiet = serve_and_query("warn");
     assert!(!quiet.contains("ltgad: info: "), "{quiet}");
 }
+
+#[test]
+fn an_invalid_level_is_reported_not_ignored() {
+    let out = ltgad()
+        .args(["dataset", "info", "/nonexistent"])
+        .env("LTGAD_LOG", "verbose")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("LTGAD_LOG=\"verbose\" is not a level") && stderr.contains("using warn"),
+        "{stderr}"
+    );
+}
