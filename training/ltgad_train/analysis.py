@@ -33,7 +33,8 @@ PHASES = ("unlabelled", *D.GAIT_STATES)
 def _bins(edges: tuple, unit: str) -> list[str]:
     """Half-open bin labels, "[lo, hi) unit", the last one ">= lo unit"."""
     last = len(edges) - 2
-    return [f"[{edges[i]:g}, {edges[i + 1]:g}) {unit}" if i < last else f">= {edges[i]:g} {unit}" for i in range(last + 1)]
+    labels = [f"[{edges[i]:g}, {edges[i + 1]:g}) {unit}" for i in range(last)]
+    return [*labels, f">= {edges[last]:g} {unit}"]
 
 
 def leg_table(results: list[SegmentResult]) -> dict[str, np.ndarray]:
