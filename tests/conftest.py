@@ -4,6 +4,7 @@ import os
 import subprocess
 from pathlib import Path
 
+import ltgad
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
@@ -18,7 +19,7 @@ def real_recordings() -> list[Path]:
         if os.environ.get("LTGAD_REQUIRE_REAL_DATA") == "1":
             pytest.fail(f"real recordings not present at {REAL_DATA} and LTGAD_REQUIRE_REAL_DATA=1")
         pytest.skip(f"real recordings not present at {REAL_DATA}")
-    return sorted(p for p in REAL_DATA.iterdir() if (p / "laserpoints.csv").is_file())
+    return ltgad.find_recordings(REAL_DATA)
 
 
 @pytest.fixture(scope="session")

@@ -103,3 +103,13 @@ def test_simulate_options_reach_the_simulator():
     with pytest.raises(ltgad.SimulationError):
         ltgad.simulate(10, stance_fraction=2.0)
     assert ltgad.simulate(5, sensor="UTM-30LX", crop_to_box=False).point_counts.max() > 300
+
+
+def test_find_recordings_lists_recording_folders(tmp_path):
+    for name in ("b", "a"):
+        ltgad.write_recording(tmp_path / name, ltgad.simulate(5, seed=1))
+    (tmp_path / "notes").mkdir()
+    assert ltgad.find_recordings(tmp_path) == [tmp_path / "a", tmp_path / "b"]
+    assert ltgad.find_recordings(tmp_path / "a") == [tmp_path / "a"]
+    with pytest.raises(ltgad.DatasetError, match="no LTGAD recording"):
+        ltgad.find_recordings(tmp_path / "notes")

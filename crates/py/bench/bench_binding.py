@@ -44,9 +44,7 @@ def binding_batch(points: np.ndarray, centers: np.ndarray) -> tuple[np.ndarray, 
 def frames_for_bench(n: int) -> tuple[np.ndarray, np.ndarray, str]:
     if REAL.is_dir():
         pts, cen = [], []
-        for folder in sorted(REAL.iterdir()):
-            if not (folder / "laserpoints.csv").is_file():
-                continue
+        for folder in ltgad.find_recordings(REAL):
             rec = ltgad.read_recording(folder)
             idx = np.concatenate([np.arange(s, e + 1) for s, e in rec.segments])
             pts.append(np.nan_to_num(rec.points[idx], nan=0.0))

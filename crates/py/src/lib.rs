@@ -5,6 +5,7 @@
 
 mod arrays;
 mod conventions;
+mod discover;
 mod errors;
 mod frames;
 mod recording;
@@ -18,6 +19,7 @@ use pyo3::prelude::*;
 fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     conventions::register(m)?;
+    discover::register(m)?;
     frames::register(m)?;
     recording::register(m)?;
     simulate::register(m)?;

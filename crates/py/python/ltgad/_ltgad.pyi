@@ -1,6 +1,7 @@
 """Type stubs of the native module ltgad._ltgad."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -119,6 +120,7 @@ def scan_to_points(
     yaw: float = 0.0,
     offset: tuple[float, float] = (0.0, 0.0),
 ) -> npt.NDArray[np.float64]: ...
+def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
 def simulate(
