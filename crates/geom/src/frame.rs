@@ -119,6 +119,24 @@ impl Mounting {
         let (o, dir) = self.beam(theta);
         [o[0] + d * dir[0], o[1] + d * dir[1]]
     }
+
+    /// The laser's frame in the walker frame (with `z` up), for 3D tools: the translation and the
+    /// rotation quaternion `[x, y, z, w]`. The laser frame has `x` along step `AFRT` and step
+    /// angles turning counter-clockwise about its `z` axis (the usual laser-scan convention), so
+    /// the point at step angle `θ` and range `d` is `(d·cos θ, d·sin θ, 0)` there and lands on
+    /// [`Mounting::to_walker`]. Upright it is a turn of `yaw + 90°` about `z`; upside down, a half
+    /// turn about the laser's `x` axis comes first.
+    pub fn laser_frame(&self) -> ([f64; 3], [f64; 4]) {
+        let half = (self.yaw + std::f64::consts::FRAC_PI_2) / 2.0;
+        let (s, c) = half.sin_cos();
+        // q = qz(yaw + 90°) · qx(180°) upside down, qz(yaw + 90°) upright.
+        let rotation = if self.upside_down {
+            [c, s, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, s, c]
+        };
+        ([self.offset[0], self.offset[1], 0.0], rotation)
+    }
 }
 
 #[cfg(test)]
@@ -164,6 +182,44 @@ mod tests {
         };
         let p = offset.to_walker(0.0, 1.0);
         assert!((p[0] - 0.1).abs() < 1e-12 && (p[1] - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn laser_frame_carries_scan_points_onto_the_walker_frame() {
+        let rotate = |q: [f64; 4], v: [f64; 3]| {
+            let [x, y, z, w] = q;
+            let (u, s) = ([x, y, z], w);
+            let cross = |a: [f64; 3], b: [f64; 3]| {
+                [
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ]
+            };
+            let t = cross(u, v).map(|c| 2.0 * c);
+            let ut = cross(u, t);
+            [0, 1, 2].map(|i| v[i] + s * t[i] + ut[i])
+        };
+        for upside_down in [false, true] {
+            for yaw in [0.0, 0.4, -2.0] {
+                let m = Mounting {
+                    upside_down,
+                    yaw,
+                    offset: [0.05, -0.1],
+                };
+                let (t, q) = m.laser_frame();
+                let norm: f64 = q.iter().map(|v| v * v).sum();
+                assert!((norm - 1.0).abs() < 1e-12);
+                for theta in [-2.0, -0.3, 0.0, 1.1, 2.09] {
+                    let d = 0.8;
+                    let p = rotate(q, [d * f64::cos(theta), d * f64::sin(theta), 0.0]);
+                    let want = m.to_walker(theta, d);
+                    assert!((p[0] + t[0] - want[0]).abs() < 1e-12, "{m:?} {theta}");
+                    assert!((p[1] + t[1] - want[1]).abs() < 1e-12, "{m:?} {theta}");
+                    assert!(p[2].abs() < 1e-12);
+                }
+            }
+        }
     }
 
     #[test]

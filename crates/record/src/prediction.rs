@@ -1,0 +1,387 @@
+//! The typed messages of the project channels: one [`Prediction`] per scan (the line
+//! `ltgad run --format jsonl` prints, split into `/legs/track` and `/gait`) and [`Diagnostics`].
+
+use geom::GaitState;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// What the pipeline says about one scan: both legs and the gait phase.
+///
+/// Serialized, it is one line of `ltgad run --format jsonl`. In a recording it is split: the
+/// timestamps, `segment`, `legs` and `latency_us` go to `/legs/track` ([`Prediction::track_json`]),
+/// the timestamps, `segment` and `gait` to `/gait` ([`Prediction::gait_json`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Prediction {
+    /// Sensor time of the scan, milliseconds (unwrapped).
+    pub timestamp_ms: u64,
+    /// Host receive time of the scan, nanoseconds since the UNIX epoch.
+    pub host_time_ns: u64,
+    /// Tracking segment: grows by one at every discontinuity (recurrent state reset).
+    pub segment: u64,
+    /// Both legs.
+    pub legs: Legs,
+    /// The gait phase.
+    pub gait: Gait,
+    /// Time from the scan's arrival to this prediction, microseconds.
+    pub latency_us: u64,
+}
+
+/// The two legs of one scan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Legs {
+    /// The right leg (`x < 0` in the walker frame).
+    pub right: Leg,
+    /// The left leg.
+    pub left: Leg,
+}
+
+/// One tracked leg, walker frame. Serialized with positions to 0.1 mm, velocities to 1 mm/s and
+/// the confidence to 1e-4, far below what the sensor resolves, which keeps recordings small.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Leg {
+    /// Centre, metres (towards the user's left).
+    #[serde(serialize_with = "to_1e4")]
+    pub x: f64,
+    /// Centre, metres (from the laser towards the user).
+    #[serde(serialize_with = "to_1e4")]
+    pub y: f64,
+    /// Velocity along x, m/s.
+    #[serde(serialize_with = "to_1e3")]
+    pub vx: f64,
+    /// Velocity along y, m/s.
+    #[serde(serialize_with = "to_1e3")]
+    pub vy: f64,
+    /// Detection confidence, 0-1.
+    #[serde(serialize_with = "f32_to_1e4")]
+    pub confidence: f32,
+    /// Hidden in this scan; the centre is predicted.
+    pub occluded: bool,
+}
+
+/// The gait phase of one scan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gait {
+    /// The most probable phase.
+    pub phase: GaitState,
+    /// Probability of each phase, in code order (LDS, LS/RW, RDS, RS/LW); serialized to 1e-4.
+    pub probabilities: [f32; 4],
+}
+
+/// `v` rounded to `1/scale`; what the JSON of predictions and scenes carries.
+pub(crate) fn round_to(v: f64, scale: f64) -> f64 {
+    let r = (v * scale).round() / scale;
+    // No "-0": the sign of a value that rounds to zero says nothing.
+    if r == 0.0 {
+        0.0
+    } else {
+        r
+    }
+}
+
+fn to_1e4<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(round_to(*v, 1e4))
+}
+
+fn to_1e3<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(round_to(*v, 1e3))
+}
+
+fn f32_to_1e4<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f32(round_to(f64::from(*v), 1e4) as f32)
+}
+
+/// The JSON form of [`Gait`]: `{"phase": "LS/RW", "code": 2, "probabilities": [..]}`.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GaitJson<'a> {
+    phase: &'a str,
+    code: u8,
+    probabilities: [f32; 4],
+}
+
+impl Serialize for Gait {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        GaitJson {
+            phase: self.phase.name(),
+            code: self.phase.code(),
+            probabilities: self
+                .probabilities
+                .map(|p| round_to(f64::from(p), 1e4) as f32),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Gait {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Gait, D::Error> {
+        use serde::de::Error;
+        let json = GaitJsonOwned::deserialize(d)?;
+        let phase = GaitState::from_code(json.code)
+            .ok_or_else(|| D::Error::custom(format!("gait code {}, expected 1-4", json.code)))?;
+        if phase.name() != json.phase {
+            return Err(D::Error::custom(format!(
+                "gait phase {:?} does not match code {} ({})",
+                json.phase,
+                json.code,
+                phase.name()
+            )));
+        }
+        Ok(Gait {
+            phase,
+            probabilities: json.probabilities,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GaitJsonOwned {
+    phase: String,
+    code: u8,
+    probabilities: [f32; 4],
+}
+
+/// `/legs/track`: everything of a [`Prediction`] but the gait.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TrackMessage {
+    pub timestamp_ms: u64,
+    pub host_time_ns: u64,
+    pub segment: u64,
+    pub legs: Legs,
+    pub latency_us: u64,
+}
+
+/// `/gait`: the timestamps, the segment and the gait of a [`Prediction`].
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GaitMessage {
+    pub timestamp_ms: u64,
+    pub host_time_ns: u64,
+    pub segment: u64,
+    pub gait: Gait,
+}
+
+impl Prediction {
+    /// The `/legs/track` message.
+    pub(crate) fn track(&self) -> TrackMessage {
+        TrackMessage {
+            timestamp_ms: self.timestamp_ms,
+            host_time_ns: self.host_time_ns,
+            segment: self.segment,
+            legs: self.legs,
+            latency_us: self.latency_us,
+        }
+    }
+
+    /// The `/gait` message.
+    pub(crate) fn gait_message(&self) -> GaitMessage {
+        GaitMessage {
+            timestamp_ms: self.timestamp_ms,
+            host_time_ns: self.host_time_ns,
+            segment: self.segment,
+            gait: self.gait,
+        }
+    }
+
+    /// The prediction a `/legs/track` and a `/gait` message of the same scan came from.
+    pub(crate) fn join(track: TrackMessage, gait: &GaitMessage) -> Option<Prediction> {
+        let same = (track.timestamp_ms, track.host_time_ns, track.segment)
+            == (gait.timestamp_ms, gait.host_time_ns, gait.segment);
+        same.then_some(Prediction {
+            timestamp_ms: track.timestamp_ms,
+            host_time_ns: track.host_time_ns,
+            segment: track.segment,
+            legs: track.legs,
+            gait: gait.gait,
+            latency_us: track.latency_us,
+        })
+    }
+}
+
+/// Why a [`Diagnostics`] message was written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DiagnosticEvent {
+    /// The once-a-second report.
+    Periodic,
+    /// Connected to the sensor.
+    Connected,
+    /// Connected again after a lost link.
+    Reconnected,
+    /// Scans were lost.
+    Discontinuity,
+    /// A reconnect attempt failed.
+    Retrying,
+}
+
+/// Latency percentiles over a window of predictions, microseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Latency {
+    /// Predictions in the window.
+    pub count: u64,
+    /// Median.
+    pub p50: u64,
+    /// 99th percentile.
+    pub p99: u64,
+    /// Largest.
+    pub max: u64,
+}
+
+impl Latency {
+    /// Percentiles of `samples` (sorted in place); all 0 without samples.
+    pub fn of(samples: &mut [u64]) -> Latency {
+        if samples.is_empty() {
+            return Latency::default();
+        }
+        samples.sort_unstable();
+        let at = |q: f64| samples[((samples.len() - 1) as f64 * q).round() as usize];
+        Latency {
+            count: samples.len() as u64,
+            p50: at(0.5),
+            p99: at(0.99),
+            max: samples[samples.len() - 1],
+        }
+    }
+}
+
+/// Driver counters as written to `/diagnostics` (the fields of [`scip::Stats`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Counters {
+    /// Scans decoded and delivered.
+    pub scans: u64,
+    /// Lines whose checksum did not match.
+    pub checksum_errors: u64,
+    /// Other malformed or refused replies.
+    pub bad_replies: u64,
+    /// Over-long lines or blocks dropped by the framer.
+    pub frame_errors: u64,
+    /// Blocks nothing was waiting for.
+    pub discarded_blocks: u64,
+    /// Replies that did not arrive in time.
+    pub timeouts: u64,
+    /// Links lost.
+    pub disconnects: u64,
+    /// Successful reconnections.
+    pub reconnects: u64,
+    /// Gaps in the scan sequence.
+    pub discontinuities: u64,
+}
+
+impl From<scip::Stats> for Counters {
+    fn from(s: scip::Stats) -> Counters {
+        Counters {
+            scans: s.scans,
+            checksum_errors: s.checksum_errors,
+            bad_replies: s.bad_replies,
+            frame_errors: s.frame_errors,
+            discarded_blocks: s.discarded_blocks,
+            timeouts: s.timeouts,
+            disconnects: s.disconnects,
+            reconnects: s.reconnects,
+            discontinuities: s.discontinuities,
+        }
+    }
+}
+
+/// One `/diagnostics` message.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Diagnostics {
+    /// Sensor time of the last scan before the report, ms (0 before the first).
+    pub timestamp_ms: u64,
+    /// Host time of the report, ns since the UNIX epoch.
+    pub host_time_ns: u64,
+    /// Why it was written.
+    pub event: DiagnosticEvent,
+    /// What happened, in words (empty for periodic reports).
+    pub detail: String,
+    /// Driver counters since the start of the run.
+    pub counters: Counters,
+    /// Prediction latency since the previous periodic report.
+    pub latency_us: Latency,
+    /// Messages the recorder dropped because its queue was full, since the start.
+    pub dropped_messages: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn sample() -> Prediction {
+        let leg = |x: f64, occluded| Leg {
+            x,
+            y: 0.6,
+            vx: 0.01,
+            vy: -0.4,
+            confidence: 0.93,
+            occluded,
+        };
+        Prediction {
+            timestamp_ms: 1028,
+            host_time_ns: 1_700_000_000_123_456_789,
+            segment: 2,
+            legs: Legs {
+                right: leg(-0.11, false),
+                left: leg(0.12, true),
+            },
+            gait: Gait {
+                phase: GaitState::LsRw,
+                probabilities: [0.05, 0.8, 0.1, 0.05],
+            },
+            latency_us: 812,
+        }
+    }
+
+    #[test]
+    fn jsonl_line_has_the_documented_layout_and_round_trips() {
+        let p = sample();
+        let text = serde_json::to_string(&p).unwrap();
+        assert!(text.starts_with(r#"{"timestamp_ms":1028,"host_time_ns":1700000000123456789,"segment":2,"legs":{"right":{"x":-0.11,"y":0.6,"vx":0.01,"vy":-0.4,"confidence":0.93,"occluded":false}"#), "{text}");
+        assert!(text.ends_with(r#""gait":{"phase":"LS/RW","code":2,"probabilities":[0.05,0.8,0.1,0.05]},"latency_us":812}"#), "{text}");
+        assert_eq!(serde_json::from_str::<Prediction>(&text).unwrap(), p);
+        let track = serde_json::to_vec(&p.track()).unwrap();
+        let gait = serde_json::to_vec(&p.gait_message()).unwrap();
+        let joined = Prediction::join(
+            serde_json::from_slice(&track).unwrap(),
+            &serde_json::from_slice(&gait).unwrap(),
+        );
+        assert_eq!(joined, Some(p));
+    }
+
+    #[test]
+    fn numbers_are_rounded_below_the_sensor_resolution() {
+        let mut p = sample();
+        p.legs.right.x = -0.123_456_789;
+        p.legs.right.vx = 0.000_4;
+        p.legs.right.vy = -0.000_4;
+        p.legs.right.confidence = 0.987_654_3;
+        p.gait.probabilities = [0.012_345_6, 0.9, 0.05, 0.037_654_4];
+        let text = serde_json::to_string(&p).unwrap();
+        assert!(text.contains(r#""x":-0.1235,"y":0.6,"vx":0.0,"vy":0.0,"confidence":0.9877"#), "{text}");
+        assert!(text.contains(r#""probabilities":[0.0123,0.9,0.05,0.0377]"#), "{text}");
+        let back: Prediction = serde_json::from_str(&text).unwrap();
+        assert_eq!(serde_json::to_string(&back).unwrap(), text, "rounding is idempotent");
+    }
+
+    #[test]
+    fn gait_phase_and_code_must_agree() {
+        let bad = r#"{"phase":"RDS","code":2,"probabilities":[0,1,0,0]}"#;
+        let err = serde_json::from_str::<Gait>(bad).unwrap_err().to_string();
+        assert!(err.contains("\"RDS\" does not match code 2"), "{err}");
+        let bad = r#"{"phase":"RDS","code":7,"probabilities":[0,1,0,0]}"#;
+        let err = serde_json::from_str::<Gait>(bad).unwrap_err().to_string();
+        assert!(err.contains("gait code 7"), "{err}");
+    }
+
+    #[test]
+    fn latency_percentiles() {
+        let mut samples: Vec<u64> = (1..=200).rev().collect();
+        let l = Latency::of(&mut samples);
+        assert_eq!((l.count, l.p50, l.p99, l.max), (200, 101, 198, 200));
+        assert_eq!(Latency::of(&mut []), Latency::default());
+    }
+}

@@ -1,0 +1,371 @@
+//! [`Reader`]: a recording streamed back as typed [`Entry`] values, from files that may be
+//! truncated (a crash), damaged or not ours.
+//!
+//! Reading is linear (no summary needed): every complete, intact chunk is read; chunk CRCs are
+//! checked before any of a chunk's messages are given out. The first problem ends the stream with
+//! one error that says what is wrong and where: [`RecordError::Truncated`] for a file that stops
+//! early (what came before is all good), [`RecordError::Corrupt`] for damage,
+//! [`RecordError::BadMessage`] for a message that does not fit its schema.
+
+use crate::channels::Topic;
+use crate::error::{describe, RecordError};
+use crate::foxglove::{FrameTransform, LaserScan};
+use crate::metadata::{parse_parameters, SENSOR};
+use crate::prediction::{Diagnostics, GaitMessage, Prediction, TrackMessage};
+use geom::ScanGeometry;
+use mcap::records::Record;
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use scip::{Parameters, Scan, ScanEncoding, ScanRange};
+use std::collections::{BTreeMap, HashMap};
+use std::fs::File;
+use std::io::{BufReader, Read};
+use std::path::{Path, PathBuf};
+
+/// One scan as recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedScan {
+    /// Host receive time, ns since the UNIX epoch (the message's log time).
+    pub host_time_ns: u64,
+    /// Sensor time, ms (the message's stamp).
+    pub sensor_time_ms: u64,
+    /// Step of the first value.
+    pub first_step: u32,
+    /// Steps per value.
+    pub cluster: u32,
+    /// Ranges in mm; 0 where the sensor reported no distance.
+    pub ranges_mm: Vec<u32>,
+    /// Intensities, if the stream had them.
+    pub intensities: Vec<u32>,
+}
+
+impl RecordedScan {
+    /// The scan as the driver delivers it, for the pipeline.
+    pub fn to_scan(&self) -> Scan {
+        let mut scan = Scan::new();
+        let count = self.ranges_mm.len() as u32;
+        let last = self.first_step + (count.max(1) * self.cluster.max(1)) - 1;
+        scan.encoding = if self.intensities.is_empty() {
+            ScanEncoding::Range
+        } else {
+            ScanEncoding::RangeIntensity
+        };
+        scan.range = ScanRange {
+            start: self.first_step as u16,
+            end: last.min(u32::from(u16::MAX)) as u16,
+            cluster: self.cluster.min(99) as u8,
+        };
+        scan.timestamp = (self.sensor_time_ms % scip::time::SENSOR_TIME_MODULUS) as u32;
+        scan.sensor_time_ms = self.sensor_time_ms;
+        scan.host_time_ns = self.host_time_ns;
+        scan.ranges.clone_from(&self.ranges_mm);
+        scan.intensities.clone_from(&self.intensities);
+        scan
+    }
+}
+
+/// What a recording holds, in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Entry {
+    /// A metadata record (`ltgad`, `sensor`, `models`, or another tool's).
+    Metadata {
+        /// Its name.
+        name: String,
+        /// Its fields.
+        fields: BTreeMap<String, String>,
+    },
+    /// A `/scan` message.
+    Scan(RecordedScan),
+    /// A `/legs/track` message and the `/gait` message of the same scan, joined.
+    Prediction(Prediction),
+    /// A `/diagnostics` message.
+    Diagnostics(Diagnostics),
+    /// A `/tf` message.
+    Transform(FrameTransform),
+    /// Any other message (`/legs`, or a channel of another tool), with its log time.
+    Other {
+        /// The topic.
+        topic: String,
+        /// Log time, ns.
+        log_time: u64,
+    },
+}
+
+/// A channel seen in the file.
+struct ChannelInfo {
+    topic: String,
+    ours: Option<Topic>,
+}
+
+/// Streams the entries of one recording. See the [module docs](self).
+pub struct Reader {
+    path: PathBuf,
+    source: BufReader<File>,
+    size: u64,
+    consumed: u64,
+    linear: LinearReader,
+    channels: HashMap<u16, ChannelInfo>,
+    geometry: Option<ScanGeometry>,
+    parameters: Option<Parameters>,
+    track: Option<TrackMessage>,
+    messages: u64,
+    scratch: Vec<u8>,
+    in_summary: bool,
+    done: bool,
+}
+
+impl Reader {
+    /// Opens a recording.
+    pub fn open(path: impl AsRef<Path>) -> Result<Reader, RecordError> {
+        let path = path.as_ref().to_path_buf();
+        let file = File::open(&path).map_err(|e| RecordError::io(&path, e))?;
+        let size = file
+            .metadata()
+            .map_err(|e| RecordError::io(&path, e))?
+            .len();
+        let options = LinearReaderOptions::default()
+            .with_prevalidate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true)
+            .with_record_length_limit(usize::try_from(size).unwrap_or(usize::MAX).max(1 << 20));
+        Ok(Reader {
+            path,
+            source: BufReader::with_capacity(1 << 16, file),
+            size,
+            consumed: 0,
+            linear: LinearReader::new_with_options(options),
+            channels: HashMap::new(),
+            geometry: None,
+            parameters: None,
+            track: None,
+            messages: 0,
+            scratch: Vec::new(),
+            in_summary: false,
+            done: false,
+        })
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The file's size in bytes.
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+
+    /// Messages read so far.
+    pub fn messages(&self) -> u64 {
+        self.messages
+    }
+
+    /// The sensor parameters of the last `sensor` record read, if any.
+    pub fn parameters(&self) -> Option<&Parameters> {
+        self.parameters.as_ref()
+    }
+
+    fn corrupt(&self, what: String) -> RecordError {
+        RecordError::Corrupt {
+            path: self.path.clone(),
+            what,
+            offset: self.consumed,
+            size: self.size,
+            messages: self.messages,
+        }
+    }
+
+    fn bad_message(&self, topic: Topic, log_time: u64, reason: String) -> RecordError {
+        RecordError::BadMessage {
+            path: self.path.clone(),
+            topic: topic.name(),
+            index: self.messages,
+            log_time,
+            reason,
+        }
+    }
+
+    /// The next entry, or the error that ends the file.
+    fn next_entry(&mut self) -> Result<Option<Entry>, RecordError> {
+        loop {
+            let event = match self.linear.next_event() {
+                None => return Ok(None),
+                Some(Err(mcap::McapError::UnexpectedEof)) => {
+                    return Err(RecordError::Truncated {
+                        path: self.path.clone(),
+                        size: self.size,
+                        messages: self.messages,
+                    })
+                }
+                Some(Err(e)) => return Err(self.corrupt(describe(&e))),
+                Some(Ok(event)) => event,
+            };
+            let (opcode, data) = match event {
+                LinearReadEvent::ReadRequest(need) => {
+                    let buffer = self.linear.insert(need);
+                    let read = loop {
+                        match self.source.read(buffer) {
+                            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                            other => break other,
+                        }
+                    };
+                    let read = read.map_err(|e| RecordError::io(&self.path, e))?;
+                    self.linear.notify_read(read);
+                    self.consumed += read as u64;
+                    continue;
+                }
+                LinearReadEvent::Record { opcode, data } => (opcode, data),
+            };
+            let record = match mcap::parse_record(opcode, data) {
+                Ok(record) => record,
+                Err(e) => {
+                    let what = format!("record of opcode {opcode:#04x}: {}", describe(&e));
+                    return Err(self.corrupt(what));
+                }
+            };
+            match record {
+                _ if self.in_summary => {}
+                Record::Channel(channel) => {
+                    let ours = Topic::from_name(&channel.topic);
+                    let info = ChannelInfo {
+                        topic: channel.topic,
+                        ours,
+                    };
+                    self.channels.insert(channel.id, info);
+                }
+                Record::Metadata(meta) => {
+                    if meta.name == SENSOR {
+                        let parameters = parse_parameters(&meta.metadata).map_err(|reason| {
+                            RecordError::BadMetadata {
+                                path: self.path.clone(),
+                                name: meta.name.clone(),
+                                reason,
+                            }
+                        })?;
+                        self.geometry = Some(ScanGeometry::from(&parameters));
+                        self.parameters = Some(parameters);
+                    }
+                    return Ok(Some(Entry::Metadata {
+                        name: meta.name,
+                        fields: meta.metadata,
+                    }));
+                }
+                Record::Message { header, data } => {
+                    // The data borrow the reader's buffer: copy them out (reusing one buffer).
+                    let mut scratch = std::mem::take(&mut self.scratch);
+                    scratch.clear();
+                    scratch.extend_from_slice(&data);
+                    let entry = self.message(header.channel_id, header.log_time, &scratch);
+                    self.scratch = scratch;
+                    let entry = entry?;
+                    self.messages += 1;
+                    if let Some(entry) = entry {
+                        return Ok(Some(entry));
+                    }
+                }
+                Record::DataEnd(_) => {
+                    // The summary repeats what came before; it is read on (checking its CRC and
+                    // the footer) but gives no entries.
+                    self.in_summary = true;
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The entry of one message; `None` for a track message waiting for its gait message.
+    fn message(
+        &mut self,
+        channel: u16,
+        log_time: u64,
+        data: &[u8],
+    ) -> Result<Option<Entry>, RecordError> {
+        let Some(info) = self.channels.get(&channel) else {
+            return Err(self.corrupt(format!("a message on channel {channel}, which was never defined")));
+        };
+        let Some(topic) = info.ours else {
+            let topic = info.topic.clone();
+            return Ok(Some(Entry::Other { topic, log_time }));
+        };
+        let parse = |reader: &Reader, what: serde_json::Error| {
+            reader.bad_message(topic, log_time, format!("not a {}: {what}", topic.schema_name()))
+        };
+        Ok(match topic {
+            Topic::Scan => {
+                let scan: LaserScan = serde_json::from_slice(data).map_err(|e| parse(self, e))?;
+                Some(Entry::Scan(self.recorded_scan(scan, log_time)?))
+            }
+            Topic::Transform => Some(Entry::Transform(
+                serde_json::from_slice(data).map_err(|e| parse(self, e))?,
+            )),
+            Topic::Diagnostics => Some(Entry::Diagnostics(
+                serde_json::from_slice(data).map_err(|e| parse(self, e))?,
+            )),
+            Topic::Track => {
+                self.track = Some(serde_json::from_slice(data).map_err(|e| parse(self, e))?);
+                None
+            }
+            Topic::Gait => {
+                let gait: GaitMessage = serde_json::from_slice(data).map_err(|e| parse(self, e))?;
+                let track = self.track.take().ok_or_else(|| {
+                    self.bad_message(topic, log_time, "a gait message without its track message".into())
+                })?;
+                let joined = Prediction::join(track, &gait).ok_or_else(|| {
+                    self.bad_message(topic, log_time, "the gait message belongs to another scan than the track message before it".into())
+                })?;
+                Some(Entry::Prediction(joined))
+            }
+            Topic::Legs => Some(Entry::Other {
+                topic: topic.name().into(),
+                log_time,
+            }),
+        })
+    }
+
+    fn recorded_scan(&self, scan: LaserScan, log_time: u64) -> Result<RecordedScan, RecordError> {
+        let geometry = self.geometry.ok_or_else(|| {
+            self.bad_message(Topic::Scan, log_time, "a scan before any sensor record".into())
+        })?;
+        let (first_step, cluster) = scan.steps(&geometry).ok_or_else(|| {
+            self.bad_message(
+                Topic::Scan,
+                log_time,
+                format!(
+                    "angles {}..{} rad over {} values do not fall on whole steps of the sensor (ARES {}, AFRT {})",
+                    scan.start_angle, scan.end_angle, scan.ranges.len(), geometry.ares, geometry.afrt
+                ),
+            )
+        })?;
+        if let Some(bad) = scan.ranges.iter().find(|r| !r.is_finite() || **r < 0.0) {
+            return Err(self.bad_message(Topic::Scan, log_time, format!("range {bad}, expected metres ≥ 0")));
+        }
+        Ok(RecordedScan {
+            host_time_ns: log_time,
+            sensor_time_ms: scan.timestamp.as_ns() / 1_000_000,
+            first_step,
+            cluster,
+            ranges_mm: scan.ranges_mm(),
+            intensities: scan.intensities.iter().map(|&v| v.max(0.0).round() as u32).collect(),
+        })
+    }
+}
+
+impl Iterator for Reader {
+    type Item = Result<Entry, RecordError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        match self.next_entry() {
+            Ok(Some(entry)) => Some(Ok(entry)),
+            Ok(None) => {
+                self.done = true;
+                None
+            }
+            Err(e) => {
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
+}

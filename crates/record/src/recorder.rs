@@ -1,0 +1,572 @@
+//! [`Recorder`]: a recording written on its own thread, so the per-scan loop only copies the
+//! scan into a recycled buffer and queues it.
+//!
+//! Live use never blocks: a full queue (the disk cannot keep up) drops the message and counts it.
+//! A failing write (disk full, file too large, medium gone) stops the recording for good: the
+//! file keeps what was flushed, [`Recorder::status`] says [`State::Stopped`] with the reason, and
+//! every later call is a no-op, so tracking goes on.
+
+use crate::error::RecordError;
+use crate::metadata::RunInfo;
+use crate::naming::file_name_for;
+use crate::prediction::{Counters, DiagnosticEvent, Diagnostics, Latency, Prediction};
+use crate::sink::{McapSink, SinkOptions};
+use scip::{Info, Parameters, Scan, Version};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, SyncSender, TrySendError};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// Where a recording goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Destination {
+    /// One file (replaced if it exists; its folder is created if needed).
+    File(PathBuf),
+    /// A directory (created if needed) with one file per run named by its start time
+    /// ([`file_name_for`]); a new file is started when the current one spans `split`.
+    Directory {
+        /// The directory.
+        dir: PathBuf,
+        /// Longest stretch of log time in one file.
+        split: Duration,
+    },
+}
+
+/// Options of a [`Recorder`], with documented defaults.
+#[derive(Debug, Clone)]
+pub struct RecorderOptions {
+    /// Longest time a message waits in memory before its chunk is closed and written (default
+    /// 1 s): what a crash can lose.
+    pub flush_interval: Duration,
+    /// Log time between two periodic `/diagnostics` reports (default 1 s).
+    pub diagnostics_interval: Duration,
+    /// Messages the queue holds (default 512, about 4 s of scans and predictions at 40 Hz).
+    pub queue: usize,
+    /// When the queue is full: wait (offline tools, default false) or drop and count (live).
+    pub block_when_full: bool,
+    /// The file writer's options.
+    pub sink: SinkOptions,
+}
+
+impl Default for RecorderOptions {
+    fn default() -> RecorderOptions {
+        RecorderOptions {
+            flush_interval: Duration::from_secs(1),
+            diagnostics_interval: Duration::from_secs(1),
+            queue: 512,
+            block_when_full: false,
+            sink: SinkOptions::default(),
+        }
+    }
+}
+
+/// Whether the recorder is still writing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum State {
+    /// Writing.
+    Recording,
+    /// A write failed; nothing more is written. The reason names the file.
+    Stopped(String),
+    /// Finished cleanly (summary and footer written).
+    Finished,
+}
+
+/// A snapshot of a recorder, for a status line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Status {
+    /// Writing, stopped or finished.
+    pub state: State,
+    /// The current (or last) file.
+    pub path: PathBuf,
+    /// Files started so far (more than 1 when split).
+    pub files: u64,
+    /// Bytes in all files as of their last flush.
+    pub bytes: u64,
+    /// Messages written, all files.
+    pub messages: u64,
+    /// Messages dropped because the queue was full.
+    pub dropped: u64,
+}
+
+/// One scan, owned by the queue.
+struct ScanData {
+    sensor_time_ms: u64,
+    host_time_ns: u64,
+    first_step: u32,
+    cluster: u32,
+    ranges: Vec<u32>,
+    intensities: Vec<u32>,
+}
+
+enum Command {
+    Sensor(Box<(Parameters, Version, Option<Info>)>),
+    Models(BTreeMap<String, String>),
+    Counters(Arc<scip::Counters>),
+    Scan(ScanData),
+    Prediction(Box<Prediction>),
+    Event(DiagnosticEvent, String, u64),
+    Finish,
+}
+
+struct Shared {
+    stopped: AtomicBool,
+    dropped: AtomicU64,
+    status: Mutex<Status>,
+}
+
+/// A recording in progress. See the [module docs](self).
+pub struct Recorder {
+    tx: SyncSender<Command>,
+    block: bool,
+    shared: Arc<Shared>,
+    pool: Receiver<Vec<u32>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Recorder {
+    /// Creates the first file (so a bad path fails here, clearly) and starts the writer thread.
+    pub fn start(
+        destination: Destination,
+        run: RunInfo,
+        options: RecorderOptions,
+    ) -> Result<Recorder, RecordError> {
+        let files = Files::new(destination)?;
+        let now = scip::time::unix_now_ns();
+        let path = files.next_path(now)?;
+        let sink = McapSink::create(&path, &run, now, &options.sink)?;
+        let shared = Arc::new(Shared {
+            stopped: AtomicBool::new(false),
+            dropped: AtomicU64::new(0),
+            status: Mutex::new(Status {
+                state: State::Recording,
+                path,
+                files: 1,
+                bytes: 0,
+                messages: 0,
+                dropped: 0,
+            }),
+        });
+        let (tx, rx) = mpsc::sync_channel(options.queue.max(1));
+        let (pool_tx, pool) = mpsc::channel();
+        let block = options.block_when_full;
+        let mut writer = Worker {
+            sink: Some(sink),
+            files,
+            run,
+            options,
+            shared: shared.clone(),
+            pool: pool_tx,
+            sensor: None,
+            models: None,
+            counters: None,
+            latencies: Vec::with_capacity(64),
+            last_report_ns: None,
+            last_scan_ms: 0,
+            done_bytes: 0,
+            done_messages: 0,
+        };
+        let thread = std::thread::Builder::new()
+            .name("ltgad-record".into())
+            .spawn(move || writer.run(rx))
+            .map_err(|e| RecordError::Stopped(format!("cannot start the writer thread: {e}")))?;
+        Ok(Recorder {
+            tx,
+            block,
+            shared,
+            pool,
+            thread: Some(thread),
+        })
+    }
+
+    /// The sensor's parameters, version and state (after every connect): the `sensor` record,
+    /// and the layout of the scans that follow.
+    pub fn sensor(&self, parameters: &Parameters, version: &Version, info: Option<&Info>) {
+        let what = (parameters.clone(), version.clone(), info.cloned());
+        self.send(Command::Sensor(Box::new(what)));
+    }
+
+    /// The `models` record (e.g. `spec` → the model spec JSON).
+    pub fn models(&self, fields: BTreeMap<String, String>) {
+        self.send(Command::Models(fields));
+    }
+
+    /// The driver's counters, reported in every `/diagnostics` message from now on.
+    pub fn counters(&self, counters: Arc<scip::Counters>) {
+        self.send(Command::Counters(counters));
+    }
+
+    /// Queues a scan for `/scan`.
+    pub fn scan(&self, scan: &Scan) {
+        let range = scan.range;
+        self.scan_values(
+            scan.sensor_time_ms,
+            scan.host_time_ns,
+            u32::from(range.start),
+            u32::from(range.cluster),
+            &scan.ranges,
+            &scan.intensities,
+        );
+    }
+
+    /// Queues a scan given by its values: from `first_step` every `cluster` steps.
+    pub fn scan_values(
+        &self,
+        sensor_time_ms: u64,
+        host_time_ns: u64,
+        first_step: u32,
+        cluster: u32,
+        ranges_mm: &[u32],
+        intensities: &[u32],
+    ) {
+        if self.shared.stopped.load(Ordering::Relaxed) {
+            return;
+        }
+        let copy = |values: &[u32]| {
+            let mut buffer = if values.is_empty() {
+                Vec::new()
+            } else {
+                self.pool.try_recv().unwrap_or_default()
+            };
+            buffer.clear();
+            buffer.extend_from_slice(values);
+            buffer
+        };
+        self.send(Command::Scan(ScanData {
+            sensor_time_ms,
+            host_time_ns,
+            first_step,
+            cluster,
+            ranges: copy(ranges_mm),
+            intensities: copy(intensities),
+        }));
+    }
+
+    /// Queues a prediction for `/legs`, `/legs/track` and `/gait`.
+    pub fn prediction(&self, prediction: &Prediction) {
+        self.send(Command::Prediction(Box::new(*prediction)));
+    }
+
+    /// Queues a `/diagnostics` message about a link event, stamped now.
+    pub fn event(&self, event: DiagnosticEvent, detail: impl Into<String>) {
+        self.event_at(event, detail, scip::time::unix_now_ns());
+    }
+
+    /// Queues a `/diagnostics` message about a link event at host time `host_time_ns` (ns since
+    /// the UNIX epoch), e.g. one of a recording being converted. Log times never decrease, so an
+    /// event stamped later than the scans that follow it moves their log times up to it.
+    pub fn event_at(&self, event: DiagnosticEvent, detail: impl Into<String>, host_time_ns: u64) {
+        self.send(Command::Event(event, detail.into(), host_time_ns));
+    }
+
+    /// The recorder's state, file and counts.
+    pub fn status(&self) -> Status {
+        let mut status = lock(&self.shared.status).clone();
+        status.dropped = self.shared.dropped.load(Ordering::Relaxed);
+        status
+    }
+
+    /// Writes what is queued, the summary and the footer, and waits for the thread. Returns the
+    /// final status, or the error that stopped the recording earlier.
+    pub fn finish(mut self) -> Result<Status, RecordError> {
+        self.stop();
+        let status = self.status();
+        match &status.state {
+            State::Stopped(reason) => Err(RecordError::Stopped(reason.clone())),
+            _ => Ok(status),
+        }
+    }
+
+    fn stop(&mut self) {
+        if let Some(thread) = self.thread.take() {
+            let _ = self.tx.send(Command::Finish);
+            if thread.join().is_err() {
+                self.shared.stopped.store(true, Ordering::Relaxed);
+                lock(&self.shared.status).state = State::Stopped("the writer thread panicked".into());
+            }
+        }
+    }
+
+    fn send(&self, command: Command) {
+        if self.shared.stopped.load(Ordering::Relaxed) {
+            return;
+        }
+        let result = if self.block {
+            self.tx.send(command).map_err(|_| ())
+        } else {
+            match self.tx.try_send(command) {
+                Err(TrySendError::Full(_)) => {
+                    self.shared.dropped.fetch_add(1, Ordering::Relaxed);
+                    Ok(())
+                }
+                other => other.map_err(|_| ()),
+            }
+        };
+        if result.is_err() {
+            self.shared.stopped.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+impl Drop for Recorder {
+    /// Finishes the file, as [`Recorder::finish`] does.
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// The files of a destination.
+struct Files {
+    destination: Destination,
+}
+
+impl Files {
+    fn new(destination: Destination) -> Result<Files, RecordError> {
+        let dir = match &destination {
+            Destination::Directory { dir, .. } => Some(dir.as_path()),
+            Destination::File(path) => path.parent().filter(|p| !p.as_os_str().is_empty()),
+        };
+        if let Some(dir) = dir {
+            std::fs::create_dir_all(dir).map_err(|e| RecordError::io(dir, e))?;
+        }
+        Ok(Files { destination })
+    }
+
+    /// The split interval in ns, if the destination splits.
+    fn split_ns(&self) -> Option<u64> {
+        match &self.destination {
+            Destination::File(_) => None,
+            Destination::Directory { split, .. } => Some(split.as_nanos().max(1) as u64),
+        }
+    }
+
+    /// The path of a file started at `unix_ns`: the file itself, or a fresh name in the directory.
+    fn next_path(&self, unix_ns: u64) -> Result<PathBuf, RecordError> {
+        match &self.destination {
+            Destination::File(path) => Ok(path.clone()),
+            Destination::Directory { dir, .. } => Ok(fresh_name(dir, &file_name_for(unix_ns))),
+        }
+    }
+}
+
+/// `dir/name`, or `dir/stem-N.mcap` for the smallest N that does not exist yet.
+fn fresh_name(dir: &Path, name: &str) -> PathBuf {
+    let first = dir.join(name);
+    if !first.exists() {
+        return first;
+    }
+    let stem = name.trim_end_matches(".mcap");
+    (1..)
+        .map(|n| dir.join(format!("{stem}-{n}.mcap")))
+        .find(|p| !p.exists())
+        .expect("some suffix is free")
+}
+
+/// The writer thread's state.
+struct Worker {
+    sink: Option<McapSink>,
+    files: Files,
+    run: RunInfo,
+    options: RecorderOptions,
+    shared: Arc<Shared>,
+    pool: Sender<Vec<u32>>,
+    sensor: Option<Box<(Parameters, Version, Option<Info>)>>,
+    models: Option<BTreeMap<String, String>>,
+    counters: Option<Arc<scip::Counters>>,
+    latencies: Vec<u64>,
+    last_report_ns: Option<u64>,
+    last_scan_ms: u64,
+    /// Bytes and messages of the files already finished.
+    done_bytes: u64,
+    done_messages: u64,
+}
+
+impl Worker {
+    fn run(&mut self, rx: Receiver<Command>) {
+        let interval = self.options.flush_interval;
+        let mut next_flush = Instant::now() + interval;
+        loop {
+            let wait = next_flush.saturating_duration_since(Instant::now());
+            match rx.recv_timeout(wait) {
+                Ok(Command::Finish) | Err(RecvTimeoutError::Disconnected) => break,
+                Ok(command) => {
+                    if let Err(e) = self.handle(command) {
+                        self.fail(e);
+                    }
+                }
+                Err(RecvTimeoutError::Timeout) => {}
+            }
+            if Instant::now() >= next_flush {
+                if let Some(Err(e)) = self.sink.as_mut().map(McapSink::flush) {
+                    self.fail(e);
+                }
+                self.publish();
+                next_flush = Instant::now() + interval;
+            }
+        }
+        if let Some(sink) = self.sink.take() {
+            let messages = sink.messages();
+            match sink.finish() {
+                Ok(bytes) => {
+                    self.done_bytes += bytes;
+                    self.done_messages += messages;
+                    self.publish();
+                    lock(&self.shared.status).state = State::Finished;
+                }
+                Err(e) => self.fail(e),
+            }
+        }
+    }
+
+    fn handle(&mut self, command: Command) -> Result<(), RecordError> {
+        let Some(sink) = self.sink.as_mut() else {
+            if let Command::Scan(scan) = command {
+                self.recycle(scan);
+            }
+            return Ok(());
+        };
+        match command {
+            Command::Sensor(what) => {
+                sink.sensor(&what.0, &what.1, what.2.as_ref())?;
+                self.sensor = Some(what);
+            }
+            Command::Models(fields) => {
+                sink.models(fields.clone())?;
+                self.models = Some(fields);
+            }
+            Command::Counters(counters) => self.counters = Some(counters),
+            Command::Scan(scan) => {
+                self.rotate_if_due(scan.host_time_ns)?;
+                let sink = self.sink.as_mut().expect("rotation leaves a sink");
+                let result = sink.scan(
+                    scan.sensor_time_ms,
+                    scan.host_time_ns,
+                    scan.first_step,
+                    scan.cluster,
+                    &scan.ranges,
+                    &scan.intensities,
+                );
+                self.last_scan_ms = scan.sensor_time_ms;
+                let host = scan.host_time_ns;
+                self.recycle(scan);
+                result?;
+                self.report_if_due(host)?;
+            }
+            Command::Prediction(p) => {
+                self.latencies.push(p.latency_us);
+                sink.prediction(&p)?;
+            }
+            Command::Event(event, detail, host) => self.report(event, detail, host)?,
+            Command::Finish => {}
+        }
+        Ok(())
+    }
+
+    fn recycle(&self, scan: ScanData) {
+        for buffer in [scan.ranges, scan.intensities] {
+            if buffer.capacity() > 0 {
+                let _ = self.pool.send(buffer);
+            }
+        }
+    }
+
+    /// A periodic `/diagnostics` report when `diagnostics_interval` of log time has passed.
+    fn report_if_due(&mut self, host_ns: u64) -> Result<(), RecordError> {
+        let interval = self.options.diagnostics_interval.as_nanos() as u64;
+        let last = *self.last_report_ns.get_or_insert(host_ns);
+        if host_ns.saturating_sub(last) >= interval {
+            self.report(DiagnosticEvent::Periodic, String::new(), host_ns)?;
+        }
+        Ok(())
+    }
+
+    fn report(
+        &mut self,
+        event: DiagnosticEvent,
+        detail: String,
+        host_ns: u64,
+    ) -> Result<(), RecordError> {
+        let latency_us = if event == DiagnosticEvent::Periodic {
+            self.last_report_ns = Some(host_ns);
+            let latency = Latency::of(&mut self.latencies);
+            self.latencies.clear();
+            latency
+        } else {
+            Latency::default()
+        };
+        let message = Diagnostics {
+            timestamp_ms: self.last_scan_ms,
+            host_time_ns: host_ns,
+            event,
+            detail,
+            counters: self
+                .counters
+                .as_ref()
+                .map(|c| Counters::from(c.snapshot()))
+                .unwrap_or_default(),
+            latency_us,
+            dropped_messages: self.shared.dropped.load(Ordering::Relaxed),
+        };
+        match self.sink.as_mut() {
+            Some(sink) => sink.diagnostics(&message),
+            None => Ok(()),
+        }
+    }
+
+    /// Starts a new file when the current one spans the split interval (directories only); the
+    /// new file gets the `ltgad`, `sensor` and `models` records again.
+    fn rotate_if_due(&mut self, host_ns: u64) -> Result<(), RecordError> {
+        let (Some(split), Some(sink)) = (self.files.split_ns(), self.sink.as_ref()) else {
+            return Ok(());
+        };
+        let Some((first, _)) = sink.log_time_span() else {
+            return Ok(());
+        };
+        if host_ns.saturating_sub(first) < split {
+            return Ok(());
+        }
+        let old = self.sink.take().expect("checked above");
+        let messages = old.messages();
+        self.done_bytes += old.finish()?;
+        self.done_messages += messages;
+        let path = self.files.next_path(host_ns)?;
+        let mut sink = McapSink::create(&path, &self.run, host_ns, &self.options.sink)?;
+        if let Some(what) = &self.sensor {
+            sink.sensor(&what.0, &what.1, what.2.as_ref())?;
+        }
+        if let Some(fields) = &self.models {
+            sink.models(fields.clone())?;
+        }
+        self.sink = Some(sink);
+        let mut status = lock(&self.shared.status);
+        status.path = path;
+        status.files += 1;
+        Ok(())
+    }
+
+    /// Copies the counts into the shared status.
+    fn publish(&self) {
+        let (bytes, messages) = self
+            .sink
+            .as_ref()
+            .map_or((0, 0), |s| (s.bytes(), s.messages()));
+        let mut status = lock(&self.shared.status);
+        status.bytes = self.done_bytes + bytes;
+        status.messages = self.done_messages + messages;
+    }
+
+    /// Stops for good: drops the file (what was flushed stays readable) and says why.
+    fn fail(&mut self, error: RecordError) {
+        self.publish();
+        // Dropping a failed writer writes nothing more.
+        self.sink = None;
+        self.shared.stopped.store(true, Ordering::Relaxed);
+        lock(&self.shared.status).state = State::Stopped(error.to_string());
+    }
+}
