@@ -94,7 +94,8 @@ fn main() {
     );
 
     let path = temp.path().join("live.mcap");
-    let recorder = Recorder::start(Destination::File(path), run, RecorderOptions::default()).unwrap();
+    let recorder =
+        Recorder::start(Destination::File(path), run, RecorderOptions::default()).unwrap();
     recorder.sensor(&params, &Version::default(), None);
     let period = Duration::from_secs_f64(1.0 / hz / speed);
     let mut costs = Vec::with_capacity(frames.len());

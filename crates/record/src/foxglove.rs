@@ -445,7 +445,13 @@ mod tests {
             let out = LaserScanOut::new(&g, 6_216_486, first, cluster, &ranges, &[]);
             let text = serde_json::to_string(&out).unwrap();
             let back: LaserScan = serde_json::from_str(&text).unwrap();
-            assert_eq!(back.timestamp, Time { sec: 6216, nsec: 486_000_000 });
+            assert_eq!(
+                back.timestamp,
+                Time {
+                    sec: 6216,
+                    nsec: 486_000_000
+                }
+            );
             assert_eq!(back.ranges, [1.0, 0.0, 0.0, 1.234]);
             assert_eq!(back.ranges_mm(), [1000, 0, 0, 1234]);
             let half = f64::from(cluster - 1) / 2.0;
@@ -470,7 +476,10 @@ mod tests {
             offset: [0.1, 0.0],
         };
         let t = FrameTransform::of(&m);
-        assert_eq!((t.parent_frame_id.as_str(), t.child_frame_id.as_str()), ("walker", "laser"));
+        assert_eq!(
+            (t.parent_frame_id.as_str(), t.child_frame_id.as_str()),
+            ("walker", "laser")
+        );
         let (_, q) = m.laser_frame();
         assert_eq!([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w], q);
     }

@@ -361,10 +361,20 @@ mod tests {
         p.legs.right.confidence = 0.987_654_3;
         p.gait.probabilities = [0.012_345_6, 0.9, 0.05, 0.037_654_4];
         let text = serde_json::to_string(&p).unwrap();
-        assert!(text.contains(r#""x":-0.1235,"y":0.6,"vx":0.0,"vy":0.0,"confidence":0.9877"#), "{text}");
-        assert!(text.contains(r#""probabilities":[0.0123,0.9,0.05,0.0377]"#), "{text}");
+        assert!(
+            text.contains(r#""x":-0.1235,"y":0.6,"vx":0.0,"vy":0.0,"confidence":0.9877"#),
+            "{text}"
+        );
+        assert!(
+            text.contains(r#""probabilities":[0.0123,0.9,0.05,0.0377]"#),
+            "{text}"
+        );
         let back: Prediction = serde_json::from_str(&text).unwrap();
-        assert_eq!(serde_json::to_string(&back).unwrap(), text, "rounding is idempotent");
+        assert_eq!(
+            serde_json::to_string(&back).unwrap(),
+            text,
+            "rounding is idempotent"
+        );
     }
 
     #[test]

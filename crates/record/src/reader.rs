@@ -21,6 +21,10 @@ use std::fs::File;
 use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
+/// Largest record (or decompressed chunk) read: bounds what a corrupt length field can make the
+/// reader allocate. This crate writes chunks of about 1 MiB.
+const RECORD_LENGTH_LIMIT: usize = 256 << 20;
+
 /// One scan as recorded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordedScan {
@@ -126,7 +130,7 @@ impl Reader {
             .with_prevalidate_chunk_crcs(true)
             .with_validate_data_section_crc(true)
             .with_validate_summary_section_crc(true)
-            .with_record_length_limit(usize::try_from(size).unwrap_or(usize::MAX).max(1 << 20));
+            .with_record_length_limit(RECORD_LENGTH_LIMIT);
         Ok(Reader {
             path,
             source: BufReader::with_capacity(1 << 16, file),
@@ -280,14 +284,20 @@ impl Reader {
         data: &[u8],
     ) -> Result<Option<Entry>, RecordError> {
         let Some(info) = self.channels.get(&channel) else {
-            return Err(self.corrupt(format!("a message on channel {channel}, which was never defined")));
+            return Err(self.corrupt(format!(
+                "a message on channel {channel}, which was never defined"
+            )));
         };
         let Some(topic) = info.ours else {
             let topic = info.topic.clone();
             return Ok(Some(Entry::Other { topic, log_time }));
         };
         let parse = |reader: &Reader, what: serde_json::Error| {
-            reader.bad_message(topic, log_time, format!("not a {}: {what}", topic.schema_name()))
+            reader.bad_message(
+                topic,
+                log_time,
+                format!("not a {}: {what}", topic.schema_name()),
+            )
         };
         Ok(match topic {
             Topic::Scan => {
@@ -307,10 +317,19 @@ impl Reader {
             Topic::Gait => {
                 let gait: GaitMessage = serde_json::from_slice(data).map_err(|e| parse(self, e))?;
                 let track = self.track.take().ok_or_else(|| {
-                    self.bad_message(topic, log_time, "a gait message without its track message".into())
+                    self.bad_message(
+                        topic,
+                        log_time,
+                        "a gait message without its track message".into(),
+                    )
                 })?;
                 let joined = Prediction::join(track, &gait).ok_or_else(|| {
-                    self.bad_message(topic, log_time, "the gait message belongs to another scan than the track message before it".into())
+                    self.bad_message(
+                        topic,
+                        log_time,
+                        "the gait message belongs to another scan than the track message before it"
+                            .into(),
+                    )
                 })?;
                 Some(Entry::Prediction(joined))
             }
@@ -323,7 +342,11 @@ impl Reader {
 
     fn recorded_scan(&self, scan: LaserScan, log_time: u64) -> Result<RecordedScan, RecordError> {
         let geometry = self.geometry.ok_or_else(|| {
-            self.bad_message(Topic::Scan, log_time, "a scan before any sensor record".into())
+            self.bad_message(
+                Topic::Scan,
+                log_time,
+                "a scan before any sensor record".into(),
+            )
         })?;
         let (first_step, cluster) = scan.steps(&geometry).ok_or_else(|| {
             self.bad_message(
@@ -336,7 +359,11 @@ impl Reader {
             )
         })?;
         if let Some(bad) = scan.ranges.iter().find(|r| !r.is_finite() || **r < 0.0) {
-            return Err(self.bad_message(Topic::Scan, log_time, format!("range {bad}, expected metres ≥ 0")));
+            return Err(self.bad_message(
+                Topic::Scan,
+                log_time,
+                format!("range {bad}, expected metres ≥ 0"),
+            ));
         }
         Ok(RecordedScan {
             host_time_ns: log_time,
@@ -344,7 +371,11 @@ impl Reader {
             first_step,
             cluster,
             ranges_mm: scan.ranges_mm(),
-            intensities: scan.intensities.iter().map(|&v| v.max(0.0).round() as u32).collect(),
+            intensities: scan
+                .intensities
+                .iter()
+                .map(|&v| v.max(0.0).round() as u32)
+                .collect(),
         })
     }
 }

@@ -284,7 +284,8 @@ impl Recorder {
             let _ = self.tx.send(Command::Finish);
             if thread.join().is_err() {
                 self.shared.stopped.store(true, Ordering::Relaxed);
-                lock(&self.shared.status).state = State::Stopped("the writer thread panicked".into());
+                lock(&self.shared.status).state =
+                    State::Stopped("the writer thread panicked".into());
             }
         }
     }
@@ -333,7 +334,14 @@ impl Files {
             Destination::File(path) => path.parent().filter(|p| !p.as_os_str().is_empty()),
         };
         if let Some(dir) = dir {
-            std::fs::create_dir_all(dir).map_err(|e| RecordError::io(dir, e))?;
+            std::fs::create_dir_all(dir).map_err(|e| {
+                let e = if e.kind() == std::io::ErrorKind::AlreadyExists {
+                    std::io::Error::other("exists and is not a folder")
+                } else {
+                    e
+                };
+                RecordError::io(dir, e)
+            })?;
         }
         Ok(Files { destination })
     }

@@ -234,9 +234,19 @@ impl McapSink {
     /// Writes one prediction: `/legs` (the scene), `/legs/track` and `/gait`, logged at the
     /// scan's host time.
     pub fn prediction(&mut self, p: &Prediction) -> Result<(), RecordError> {
-        self.write(Topic::Legs, p.host_time_ns, p.timestamp_ms, &LegScene::of(p))?;
+        self.write(
+            Topic::Legs,
+            p.host_time_ns,
+            p.timestamp_ms,
+            &LegScene::of(p),
+        )?;
         self.write(Topic::Track, p.host_time_ns, p.timestamp_ms, &p.track())?;
-        self.write(Topic::Gait, p.host_time_ns, p.timestamp_ms, &p.gait_message())
+        self.write(
+            Topic::Gait,
+            p.host_time_ns,
+            p.timestamp_ms,
+            &p.gait_message(),
+        )
     }
 
     /// Writes one `/diagnostics` message, logged at its host time.
@@ -261,7 +271,9 @@ impl McapSink {
             .finish()
             .map_err(|e| RecordError::write(&self.path, e))?;
         let mut durable = self.writer.into_inner();
-        durable.flush().map_err(|e| RecordError::io(&self.path, e))?;
+        durable
+            .flush()
+            .map_err(|e| RecordError::io(&self.path, e))?;
         Ok(durable.position)
     }
 

@@ -5,7 +5,7 @@
 mod common;
 
 use geom::Mounting;
-use record::{Entry, McapSink, RecordError, Reader, RunInfo, SinkOptions};
+use record::{Entry, McapSink, Reader, RecordError, RunInfo, SinkOptions};
 use scip::{Model, Version};
 use std::path::Path;
 
@@ -58,7 +58,10 @@ fn every_truncation_reads_the_flushed_scans_then_says_truncated() {
     assert_eq!((all, err.is_none()), (12, true));
     // Every cut in the data section; past the last flush only the summary is lost.
     let data_end = *flushed.last().unwrap() as usize;
-    for cut in (0..data_end).step_by(29).chain((data_end..bytes.len()).step_by(89)) {
+    for cut in (0..data_end)
+        .step_by(29)
+        .chain((data_end..bytes.len()).step_by(89))
+    {
         let (scans, err) = read_bytes(dir.path(), &bytes[..cut]);
         let whole_chunks = flushed.iter().filter(|&&f| f as usize <= cut).count();
         assert!(
@@ -97,13 +100,19 @@ fn corruption_is_an_error_naming_what_is_wrong_never_a_panic() {
     }
     // Most flips land in compressed chunk data, where the chunk CRC catches them.
     let flips = 2 * bytes.len().div_ceil(61);
-    assert!(errors * 10 >= flips * 8, "only {errors} of {flips} flips were noticed");
+    assert!(
+        errors * 10 >= flips * 8,
+        "only {errors} of {flips} flips were noticed"
+    );
 
     let (_, err) = read_bytes(dir.path(), b"not an MCAP file at all, but long enough");
     let text = err.unwrap().to_string();
     assert!(text.contains("magic"), "{text}");
     let (_, err) = read_bytes(dir.path(), b"");
-    assert!(matches!(err, Some(RecordError::Truncated { size: 0, .. })), "{err:?}");
+    assert!(
+        matches!(err, Some(RecordError::Truncated { size: 0, .. })),
+        "{err:?}"
+    );
 }
 
 #[test]
@@ -121,7 +130,9 @@ fn a_scan_whose_angles_do_not_fit_the_sensor_is_a_bad_message() {
     let (scans, err) = read_bytes(dir.path(), &edited);
     assert_eq!(scans, 0);
     let text = err.unwrap().to_string();
-    assert!(text.contains("message 1 on /scan") || text.contains("on /scan"), "{text}");
+    assert!(
+        text.contains("message 1 on /scan") || text.contains("on /scan"),
+        "{text}"
+    );
     assert!(text.contains("do not fall on whole steps"), "{text}");
 }
-

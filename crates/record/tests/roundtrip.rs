@@ -6,7 +6,7 @@ mod common;
 
 use geom::Mounting;
 use record::{
-    metadata, DiagnosticEvent, Destination, Entry, Reader, Recorder, RecorderOptions, RunInfo,
+    metadata, Destination, DiagnosticEvent, Entry, Reader, Recorder, RecorderOptions, RunInfo,
     State,
 };
 use scip::{Counter, Counters, Info, Model, Version};
@@ -60,9 +60,16 @@ fn everything_written_reads_back() {
     let counters = Arc::new(Counters::default());
     recorder.counters(counters.clone());
     recorder.sensor(&params, &version, Some(&info));
-    recorder.models(BTreeMap::from([("spec".to_string(), "{\"name\":\"test\"}".to_string())]));
+    recorder.models(BTreeMap::from([(
+        "spec".to_string(),
+        "{\"name\":\"test\"}".to_string(),
+    )]));
     let before = common::HOST_START_NS - 1_000_000;
-    recorder.event_at(DiagnosticEvent::Connected, "connected to UBG-04LX-F01", before);
+    recorder.event_at(
+        DiagnosticEvent::Connected,
+        "connected to UBG-04LX-F01",
+        before,
+    );
     for f in &frames {
         counters.add(Counter::Scans);
         recorder.scan(&f.scan);
@@ -85,8 +92,15 @@ fn everything_written_reads_back() {
     assert_eq!(run["version"], "9.9.9");
     assert_eq!(run["command_line"], r#"["ltgad","run","--record","x"]"#);
     assert_eq!(run["source"], "simulated");
-    assert!(metadata::parse_mounting(&run["mounting"]).unwrap().upside_down);
-    assert_eq!(metadata::parse_parameters(meta[metadata::SENSOR]), Ok(params.clone()));
+    assert!(
+        metadata::parse_mounting(&run["mounting"])
+            .unwrap()
+            .upside_down
+    );
+    assert_eq!(
+        metadata::parse_parameters(meta[metadata::SENSOR]),
+        Ok(params.clone())
+    );
     assert_eq!(meta[metadata::SENSOR]["SERI"], "H1234567");
     assert_eq!(meta[metadata::SENSOR]["II.STAT"], "Sensor works well.");
     assert_eq!(meta[metadata::MODELS]["spec"], "{\"name\":\"test\"}");
@@ -112,7 +126,10 @@ fn everything_written_reads_back() {
         assert_eq!(got.sensor_time_ms, f.scan.sensor_time_ms);
         assert_eq!(got.host_time_ns, f.scan.host_time_ns);
         let back = got.to_scan();
-        assert_eq!((back.range, back.sensor_time_ms), (f.scan.range, f.scan.sensor_time_ms));
+        assert_eq!(
+            (back.range, back.sensor_time_ms),
+            (f.scan.range, f.scan.sensor_time_ms)
+        );
         // The pipeline sees the same points from the replayed scan.
         let points = |s: &scip::Scan| {
             let mut out = Vec::new();
@@ -153,15 +170,20 @@ fn everything_written_reads_back() {
     assert_eq!(periodic.len(), 2, "{diagnostics:?}");
     assert_eq!(periodic[0].latency_us.count, 40);
     assert!(periodic[1].counters.scans >= 80, "{:?}", periodic[1]);
-    assert!(entries.iter().any(|e| matches!(e, Entry::Transform(t) if t.child_frame_id == "laser")));
+    assert!(entries
+        .iter()
+        .any(|e| matches!(e, Entry::Transform(t) if t.child_frame_id == "laser")));
 
     let mut last = 0;
-    for log_time in Reader::open(&path).unwrap().filter_map(|e| match e.unwrap() {
-        Entry::Scan(s) => Some(s.host_time_ns),
-        Entry::Other { log_time, .. } => Some(log_time),
-        Entry::Diagnostics(d) => Some(d.host_time_ns),
-        _ => None,
-    }) {
+    for log_time in Reader::open(&path)
+        .unwrap()
+        .filter_map(|e| match e.unwrap() {
+            Entry::Scan(s) => Some(s.host_time_ns),
+            Entry::Other { log_time, .. } => Some(log_time),
+            Entry::Diagnostics(d) => Some(d.host_time_ns),
+            _ => None,
+        })
+    {
         assert!(log_time >= last, "log times go back: {log_time} < {last}");
         last = log_time;
     }
@@ -202,15 +224,26 @@ fn a_directory_gets_one_file_per_split_each_complete() {
         .collect();
     // The first file is named when the recorder starts (now), the next ones by the host time
     // of their first scan (the simulated walk's clock).
-    assert_eq!(names[..2], ["ltgad-20251206T054641Z.mcap", "ltgad-20251206T054642Z.mcap"]);
-    assert!(names[2] > names[1] && names[2].ends_with("Z.mcap"), "{names:?}");
+    assert_eq!(
+        names[..2],
+        ["ltgad-20251206T054641Z.mcap", "ltgad-20251206T054642Z.mcap"]
+    );
+    assert!(
+        names[2] > names[1] && names[2].ends_with("Z.mcap"),
+        "{names:?}"
+    );
     assert_eq!(status.path, files[1]);
     let mut total = 0;
     for file in &files {
         let entries = read_all(file);
-        let scans = entries.iter().filter(|e| matches!(e, Entry::Scan(_))).count();
+        let scans = entries
+            .iter()
+            .filter(|e| matches!(e, Entry::Scan(_)))
+            .count();
         assert!(
-            entries.iter().any(|e| matches!(e, Entry::Metadata { name, .. } if name == "sensor")),
+            entries
+                .iter()
+                .any(|e| matches!(e, Entry::Metadata { name, .. } if name == "sensor")),
             "{} has no sensor record",
             file.display()
         );
