@@ -5,6 +5,7 @@ mod cli;
 mod commands;
 mod logger;
 mod models_args;
+mod recording;
 mod scene;
 mod status;
 

@@ -21,6 +21,8 @@ pub struct Window {
     last: Option<Frame>,
     /// Scans the pipeline refused (wrong beam count).
     pub rejected: u64,
+    /// What the recording is doing (empty when not recording).
+    pub recording: String,
 }
 
 impl Window {
@@ -32,6 +34,7 @@ impl Window {
             latencies_us: Vec::with_capacity(256),
             last: None,
             rejected: 0,
+            recording: String::new(),
         }
     }
 
@@ -99,14 +102,15 @@ pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: 
         None => "no legs yet".to_string(),
     };
     let s = format!(
-        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  corrupted {} dropped {} reconnects {}{}",
+        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  corrupted {} dropped {} reconnects {}{}{}",
         rate,
         p50 as f64 / 1000.0,
         p99 as f64 / 1000.0,
         stats.checksum_errors + stats.bad_replies + stats.frame_errors + w.rejected + corrupted_extra,
         stats.discontinuities,
         stats.reconnects,
-        if stalled { "  STALLED" } else { "" }
+        if stalled { "  STALLED" } else { "" },
+        w.recording
     );
     w.started = now;
     w.scans = 0;

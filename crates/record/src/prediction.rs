@@ -6,7 +6,8 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// What the pipeline says about one scan: both legs and the gait phase.
 ///
-/// Serialized, it is one line of `ltgad run --format jsonl`. In a recording it is split: the
+/// Serialized, it is one line of `ltgad run --format jsonl` (the layout of `infer::Frame`, field
+/// for field and type for type, so the two serialize to the same bytes). In a recording it is split: the
 /// timestamps, `segment`, `legs` and `latency_us` go to `/legs/track` ([`Prediction::track_json`]),
 /// the timestamps, `segment` and `gait` to `/gait` ([`Prediction::gait_json`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,25 +36,24 @@ pub struct Legs {
     pub left: Leg,
 }
 
-/// One tracked leg, walker frame. Serialized with positions to 0.1 mm, velocities to 1 mm/s and
-/// the confidence to 1e-4, far below what the sensor resolves, which keeps recordings small.
+/// One tracked leg, walker frame. A leg without an estimate yet has NaN position and velocity,
+/// `null` in JSON (as `serde_json` writes non-finite numbers).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Leg {
     /// Centre, metres (towards the user's left).
-    #[serde(serialize_with = "to_1e4")]
+    #[serde(deserialize_with = "number_or_null")]
     pub x: f64,
     /// Centre, metres (from the laser towards the user).
-    #[serde(serialize_with = "to_1e4")]
+    #[serde(deserialize_with = "number_or_null")]
     pub y: f64,
     /// Velocity along x, m/s.
-    #[serde(serialize_with = "to_1e3")]
+    #[serde(deserialize_with = "number_or_null")]
     pub vx: f64,
     /// Velocity along y, m/s.
-    #[serde(serialize_with = "to_1e3")]
+    #[serde(deserialize_with = "number_or_null")]
     pub vy: f64,
     /// Detection confidence, 0-1.
-    #[serde(serialize_with = "f32_to_1e4")]
     pub confidence: f32,
     /// Hidden in this scan; the centre is predicted.
     pub occluded: bool,
@@ -64,11 +64,16 @@ pub struct Leg {
 pub struct Gait {
     /// The most probable phase.
     pub phase: GaitState,
-    /// Probability of each phase, in code order (LDS, LS/RW, RDS, RS/LW); serialized to 1e-4.
+    /// Probability of each phase, in code order (LDS, LS/RW, RDS, RS/LW).
     pub probabilities: [f32; 4],
 }
 
-/// `v` rounded to `1/scale`; what the JSON of predictions and scenes carries.
+/// A number, or NaN for `null`.
+fn number_or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// `v` rounded to `1/scale` (what the scene of `/legs` carries: a view needs no more).
 pub(crate) fn round_to(v: f64, scale: f64) -> f64 {
     let r = (v * scale).round() / scale;
     // No "-0": the sign of a value that rounds to zero says nothing.
@@ -77,18 +82,6 @@ pub(crate) fn round_to(v: f64, scale: f64) -> f64 {
     } else {
         r
     }
-}
-
-fn to_1e4<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_f64(round_to(*v, 1e4))
-}
-
-fn to_1e3<S: Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_f64(round_to(*v, 1e3))
-}
-
-fn f32_to_1e4<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_f32(round_to(f64::from(*v), 1e4) as f32)
 }
 
 /// The JSON form of [`Gait`]: `{"phase": "LS/RW", "code": 2, "probabilities": [..]}`.
@@ -105,9 +98,7 @@ impl Serialize for Gait {
         GaitJson {
             phase: self.phase.name(),
             code: self.phase.code(),
-            probabilities: self
-                .probabilities
-                .map(|p| round_to(f64::from(p), 1e4) as f32),
+            probabilities: self.probabilities,
         }
         .serialize(s)
     }
@@ -353,28 +344,18 @@ mod tests {
     }
 
     #[test]
-    fn numbers_are_rounded_below_the_sensor_resolution() {
+    fn a_leg_without_an_estimate_is_null_and_comes_back_nan() {
         let mut p = sample();
-        p.legs.right.x = -0.123_456_789;
-        p.legs.right.vx = 0.000_4;
-        p.legs.right.vy = -0.000_4;
-        p.legs.right.confidence = 0.987_654_3;
-        p.gait.probabilities = [0.012_345_6, 0.9, 0.05, 0.037_654_4];
+        p.legs.left.x = f64::NAN;
+        p.legs.left.vy = f64::NAN;
         let text = serde_json::to_string(&p).unwrap();
         assert!(
-            text.contains(r#""x":-0.1235,"y":0.6,"vx":0.0,"vy":0.0,"confidence":0.9877"#),
-            "{text}"
-        );
-        assert!(
-            text.contains(r#""probabilities":[0.0123,0.9,0.05,0.0377]"#),
+            text.contains(r#""left":{"x":null,"y":0.6,"vx":0.01,"vy":null"#),
             "{text}"
         );
         let back: Prediction = serde_json::from_str(&text).unwrap();
-        assert_eq!(
-            serde_json::to_string(&back).unwrap(),
-            text,
-            "rounding is idempotent"
-        );
+        assert!(back.legs.left.x.is_nan() && back.legs.left.vy.is_nan());
+        assert_eq!(serde_json::to_string(&back).unwrap(), text);
     }
 
     #[test]

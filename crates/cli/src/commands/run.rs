@@ -6,12 +6,14 @@
 //! and starts a new segment.
 
 use crate::models_args::ModelArgs;
+use crate::recording::{self, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
 use anyhow::Context;
 use geom::{Mounting, ScanGeometry};
 use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
 use infer::{Pipeline, PipelineConfig, ScanInput};
+use record::{DiagnosticEvent, RecorderOptions};
 use scip::{Endpoint, Event, Model, Supervisor, SupervisorConfig};
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,6 +64,8 @@ pub struct Args {
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// Output formats.
@@ -102,6 +106,7 @@ fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
+    let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = Mounting {
         upside_down: args.upside_down,
         yaw: args.yaw_deg.to_radians(),
@@ -125,6 +130,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             (endpoint, Some(thread))
         }
     };
+    let source = match &endpoint {
+        _ if simulator.is_some() => {
+            format!("simulated {} seed {}", args.sim_model.name(), args.seed)
+        }
+        endpoint => endpoint.to_string(),
+    };
+    let run = recording::run_info(mounting, &[("source", source)]);
+    let recorder = args.record.start(run, RecorderOptions::default())?;
+    if let Some(r) = &recorder {
+        r.models(models_fields);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
@@ -135,6 +151,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         move || connect_endpoint.open(Duration::from_millis(200)),
         SupervisorConfig::default(),
     );
+    if let Some(r) = &recorder {
+        r.counters(reader.counters().clone());
+    }
     let window = status::shared();
     let printer_stop = Arc::new(AtomicBool::new(false));
     let printer = (args.format == Format::Text).then(|| {
@@ -155,6 +174,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         && args.scans.is_none_or(|n| summary.scans < n)
         && deadline.is_none_or(|d| Instant::now() < d)
     {
+        let mut connected = false;
         match reader.next_event() {
             Event::Connected {
                 parameters,
@@ -170,15 +190,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 } else {
                     "connected to"
                 };
-                eprintln!(
+                let text = format!(
                     "{what} {} ({}) at {endpoint}",
                     parameters.model, version.serial
                 );
+                eprintln!("{text}");
+                if let Some(r) = &recorder {
+                    let event = if reconnected {
+                        DiagnosticEvent::Reconnected
+                    } else {
+                        DiagnosticEvent::Connected
+                    };
+                    r.event(event, text);
+                }
+                connected = true;
             }
             Event::Scan(scan) => {
                 let Some(geometry) = geometry.as_ref() else {
                     continue;
                 };
+                if let Some(r) = &recorder {
+                    r.scan(scan);
+                }
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -190,7 +223,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
-                        window.lock().expect("status window").scan(frame);
+                        let mut w = window.lock().expect("status window");
+                        w.scan(frame);
+                        if let Some(r) = &recorder {
+                            r.prediction(&recording::prediction_of(frame));
+                            if summary.scans % 20 == 1 {
+                                w.recording = recording::status_note(r);
+                            }
+                        }
+                        drop(w);
                         out.frame(frame)?;
                     }
                     Err(err) => {
@@ -204,6 +245,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Event::Discontinuity(gap) => {
                 pipeline.reset();
+                if let Some(r) = &recorder {
+                    r.event(DiagnosticEvent::Discontinuity, gap.error.to_string());
+                }
                 eprintln!(
                     "gap in the scan stream ({}); tracking state reset, segment {}",
                     gap.error,
@@ -215,8 +259,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 delay,
                 error,
             } => {
-                eprintln!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
+                let text = format!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
+                eprintln!("{text}");
+                if let Some(r) = &recorder {
+                    r.event(DiagnosticEvent::Retrying, text);
+                }
             }
+        }
+        if let (true, Some(r), Some(device)) = (connected, &recorder, reader.device()) {
+            r.sensor(device.parameters(), device.version(), device.info());
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
@@ -225,6 +276,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let stats = reader.stats();
     drop(reader);
+    if let Some(r) = recorder {
+        recording::finish(r);
+    }
     if let Some(thread) = simulator {
         thread.stop().context("simulated sensor")?;
     }

@@ -1,0 +1,239 @@
+"""MCAP recordings of `ltgad run --record`, read back by the format's own Python reader (the `mcap`
+package): every message validates against its schema (the official Foxglove ones for /scan, /tf
+and /legs, the project's own for the rest), the recorded predictions are the JSON lines the run
+printed, and the file survives SIGKILL, SIGTERM and a full disk."""
+
+import json
+import math
+import resource
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import jsonschema
+import pytest
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
+from mcap.stream_reader import StreamReader
+
+from conftest import REPO
+
+FOXGLOVE = REPO / "tests" / "fixtures" / "foxglove-schemas"
+PROJECT = REPO / "crates" / "record" / "schemas"
+OFFICIAL = {
+    "foxglove.LaserScan": "LaserScan.json",
+    "foxglove.FrameTransform": "FrameTransform.json",
+    "foxglove.SceneUpdate": "SceneUpdate.json",
+}
+TOPICS = {
+    "/scan": "foxglove.LaserScan",
+    "/tf": "foxglove.FrameTransform",
+    "/legs": "foxglove.SceneUpdate",
+    "/legs/track": "ltgad.LegTrack",
+    "/gait": "ltgad.Gait",
+    "/diagnostics": "ltgad.Diagnostics",
+}
+
+
+def validators() -> dict[str, jsonschema.Draft202012Validator]:
+    """The official schema of each Foxglove channel, the project's schema of the others."""
+    out = {}
+    for name in TOPICS.values():
+        path = FOXGLOVE / OFFICIAL[name] if name in OFFICIAL else PROJECT / f"{name}.json"
+        schema = json.loads(path.read_text())
+        jsonschema.Draft202012Validator.check_schema(schema)
+        out[name] = jsonschema.Draft202012Validator(schema)
+    return out
+
+
+def record(ltgad_bin: Path, path: Path, *args: str, **kwargs) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [ltgad_bin, "run", "--seed", "5", "--record", str(path), *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        **kwargs,
+    )
+
+
+def messages_until_error(path: Path) -> tuple[list, Exception | None]:
+    """Every message a streaming read (no summary needed, CRCs checked) gets, and the error that
+    ended it (None: a clean end)."""
+    out = []
+    try:
+        with open(path, "rb") as f:
+            for schema, channel, message in NonSeekingReader(f, validate_crcs=True).iter_messages(log_time_order=False):
+                out.append((schema, channel, message))
+    except (McapError, EOFError, ValueError) as e:
+        return out, e
+    return out, None
+
+
+@pytest.fixture(scope="module")
+def walk(ltgad_bin, tmp_path_factory) -> tuple[Path, list[str]]:
+    """A 100-scan simulated walk recorded to a file, and the JSON lines the run printed."""
+    path = tmp_path_factory.mktemp("walk") / "walk.mcap"
+    run = record(ltgad_bin, path, "--scans", "100", "--format", "jsonl")
+    assert run.returncode == 0, run.stderr
+    assert f"recording to {path}" in run.stderr
+    lines = run.stdout.splitlines()
+    assert len(lines) == 100
+    return path, lines
+
+
+def test_every_message_validates_against_its_schema(walk):
+    path, _ = walk
+    checks = validators()
+    counts: dict[str, int] = {}
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        assert summary is not None, "finished files have a summary"
+        for channel in summary.channels.values():
+            schema = summary.schemas[channel.schema_id]
+            assert TOPICS[channel.topic] == schema.name
+            assert (schema.encoding, channel.message_encoding) == ("jsonschema", "json")
+            embedded = json.loads(schema.data)
+            if schema.name.startswith("ltgad."):
+                assert embedded == json.loads((PROJECT / f"{schema.name}.json").read_text())
+        for schema, channel, message in reader.iter_messages():
+            payload = json.loads(message.data)
+            errors = list(checks[schema.name].iter_errors(payload))
+            assert not errors, f"{channel.topic} message at {message.log_time}: {errors[0].message}"
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    assert counts["/scan"] == counts["/legs"] == counts["/legs/track"] == counts["/gait"] == 100
+    assert counts["/tf"] >= 1 and counts["/diagnostics"] >= 2, counts
+
+
+def test_the_schemas_catch_what_they_should():
+    """The validators are not vacuous: a wrong type, a missing field or a stray one fail."""
+    checks = validators()
+    scan = {"timestamp": {"sec": 1, "nsec": 2}, "frame_id": "laser", "ranges": [1.0]}
+    assert not list(checks["foxglove.LaserScan"].iter_errors(scan))
+    assert list(checks["foxglove.LaserScan"].iter_errors({**scan, "ranges": ["far"]}))
+    assert list(checks["foxglove.LaserScan"].iter_errors({**scan, "timestamp": {"sec": -1, "nsec": 0}}))
+    gait = {"timestamp_ms": 1, "host_time_ns": 2, "segment": 0, "gait": {"phase": "LDS", "code": 1, "probabilities": [1, 0, 0, 0]}}
+    assert not list(checks["ltgad.Gait"].iter_errors(gait))
+    assert list(checks["ltgad.Gait"].iter_errors({**gait, "gait": {**gait["gait"], "phase": "walking"}}))
+    assert list(checks["ltgad.Gait"].iter_errors({**gait, "extra": 1}))
+    assert list(checks["ltgad.Gait"].iter_errors({k: v for k, v in gait.items() if k != "segment"}))
+
+
+def test_scans_and_predictions_are_what_the_run_saw(walk):
+    path, lines = walk
+    scans, tracks, gaits, metadata = [], [], [], {}
+    last_log = 0
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        for m in reader.iter_metadata():
+            metadata[m.name] = m.metadata
+        for _, channel, message in reader.iter_messages(log_time_order=False):
+            assert message.log_time >= last_log, "log times never decrease in the file"
+            last_log = message.log_time
+            if channel.topic == "/scan":
+                scans.append((message, json.loads(message.data)))
+            elif channel.topic == "/legs/track":
+                tracks.append(message.data.decode())
+            elif channel.topic == "/gait":
+                gaits.append(message.data.decode())
+    assert json.loads(metadata["ltgad"]["command_line"])[1:3] == ["run", "--seed"]
+    assert metadata["ltgad"]["source"] == "simulated UBG-04LX-F01 seed 5"
+    assert metadata["sensor"]["MODL"].startswith("UBG-04LX-F01")
+    assert json.loads(metadata["models"]["spec"])  # the model spec, as JSON
+    for (message, scan), line in zip(scans, lines):
+        printed = json.loads(line)
+        assert message.publish_time == printed["timestamp_ms"] * 1_000_000
+        assert message.log_time == printed["host_time_ns"]
+        assert scan["timestamp"]["sec"] * 1000 + scan["timestamp"]["nsec"] // 1_000_000 == printed["timestamp_ms"]
+        assert len(scan["ranges"]) == 682 and scan["frame_id"] == "laser"
+        # Steps 44..725 of ARES 1024 around AFRT 384: the bearings of the first and the last beam.
+        assert math.isclose(scan["start_angle"], (44 - 384) * 2 * math.pi / 1024, abs_tol=1e-12)
+        assert math.isclose(scan["end_angle"], (725 - 384) * 2 * math.pi / 1024, abs_tol=1e-12)
+    for track, gait, line in zip(tracks, gaits, lines, strict=True):
+        # The recorded text is the printed text, split: legs and latency in the track, the gait
+        # in the gait message, the same timestamps and segment in both.
+        head = line[: line.index(',"legs":')]
+        assert track.startswith(head) and gait.startswith(head)
+        assert track[len(head):] == line[len(head):line.index(',"gait":')] + line[line.index(',"latency_us":'):]
+        assert gait[len(head):] == line[line.index(',"gait":'):line.index(',"latency_us":')] + "}"
+
+
+def test_chunks_close_at_least_once_a_second(walk):
+    path, _ = walk
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary.chunk_indexes
+    for chunk in summary.chunk_indexes:
+        assert chunk.compression == "zstd"
+        assert chunk.message_end_time - chunk.message_start_time <= 1_100_000_000
+
+
+def test_sigkill_leaves_a_file_readable_up_to_the_last_flush(ltgad_bin, tmp_path):
+    path = tmp_path / "killed.mcap"
+    child = subprocess.Popen(
+        [ltgad_bin, "run", "--record", str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        for line in child.stderr:
+            if line.startswith("connected to"):
+                break
+        time.sleep(3.3)
+    finally:
+        child.kill()
+        child.wait(timeout=10)
+    messages, error = messages_until_error(path)
+    assert error is not None, "a killed recording has no footer"
+    scans = [json.loads(m.data) for _, c, m in messages if c.topic == "/scan"]
+    # UBG-04LX-F01 scans every 28 ms; 3.3 s with a flush every second keep at least 2 s.
+    assert len(scans) >= 70, len(scans)
+    stamps = [s["timestamp"]["sec"] * 1000 + s["timestamp"]["nsec"] // 1_000_000 for s in scans]
+    assert all(b - a == 28 for a, b in zip(stamps, stamps[1:])), "no scan missing before the cut"
+    # The raw records stop cleanly after the last whole chunk and its message indexes.
+    with open(path, "rb") as f:
+        kinds = []
+        with pytest.raises((McapError, EOFError)):
+            for r in StreamReader(f, emit_chunks=True).records:
+                kinds.append(type(r).__name__)
+    assert "Chunk" in kinds and "Footer" not in kinds
+
+
+def test_sigterm_finishes_the_file(ltgad_bin, tmp_path):
+    path = tmp_path / "stopped.mcap"
+    child = subprocess.Popen(
+        [ltgad_bin, "run", "--record", str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    for line in child.stderr:
+        if line.startswith("connected to"):
+            break
+    time.sleep(1.5)
+    child.send_signal(signal.SIGTERM)
+    rest = child.stderr.read()
+    assert child.wait(timeout=20) == 0, rest
+    assert "recorded" in rest, rest
+    messages, error = messages_until_error(path)
+    assert error is None
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary.statistics.message_count == len(messages) > 100
+
+
+def test_a_full_disk_stops_the_recording_and_tracking_goes_on(ltgad_bin, tmp_path):
+    path = tmp_path / "full.mcap"
+    limit = 160 * 1024
+
+    def limit_file_size():
+        # Writes past the limit fail with EFBIG (as on a full disk) instead of killing the process.
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    run = record(ltgad_bin, path, "--duration", "6", preexec_fn=limit_file_size)
+    assert run.returncode == 0, run.stderr
+    assert "RECORDING STOPPED" in run.stdout and "File too large" in run.stdout, run.stdout
+    assert "recording stopped" in run.stderr and str(path) in run.stderr, run.stderr
+    # Tracking went on for the whole run: about 6 s of 35.7 Hz scans.
+    summary = [line for line in run.stderr.splitlines() if " scans in " in line][0]
+    assert int(summary.split()[0]) >= 150, summary
+    messages, error = messages_until_error(path)
+    assert path.stat().st_size <= limit and error is not None
+    assert sum(c.topic == "/scan" for _, c, _ in messages) >= 35
