@@ -13,11 +13,10 @@ from pathlib import Path
 
 import jsonschema
 import pytest
+from conftest import REPO
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap.stream_reader import StreamReader
-
-from conftest import REPO
 
 FOXGLOVE = REPO / "tests" / "fixtures" / "foxglove-schemas"
 PROJECT = REPO / "crates" / "record" / "schemas"
@@ -63,7 +62,8 @@ def messages_until_error(path: Path) -> tuple[list, Exception | None]:
     out = []
     try:
         with open(path, "rb") as f:
-            for schema, channel, message in NonSeekingReader(f, validate_crcs=True).iter_messages(log_time_order=False):
+            reader = NonSeekingReader(f, validate_crcs=True)
+            for schema, channel, message in reader.iter_messages(log_time_order=False):
                 out.append((schema, channel, message))
     except (McapError, EOFError, ValueError) as e:
         return out, e
@@ -113,7 +113,8 @@ def test_the_schemas_catch_what_they_should():
     assert not list(checks["foxglove.LaserScan"].iter_errors(scan))
     assert list(checks["foxglove.LaserScan"].iter_errors({**scan, "ranges": ["far"]}))
     assert list(checks["foxglove.LaserScan"].iter_errors({**scan, "timestamp": {"sec": -1, "nsec": 0}}))
-    gait = {"timestamp_ms": 1, "host_time_ns": 2, "segment": 0, "gait": {"phase": "LDS", "code": 1, "probabilities": [1, 0, 0, 0]}}
+    phase = {"phase": "LDS", "code": 1, "probabilities": [1, 0, 0, 0]}
+    gait = {"timestamp_ms": 1, "host_time_ns": 2, "segment": 0, "gait": phase}
     assert not list(checks["ltgad.Gait"].iter_errors(gait))
     assert list(checks["ltgad.Gait"].iter_errors({**gait, "gait": {**gait["gait"], "phase": "walking"}}))
     assert list(checks["ltgad.Gait"].iter_errors({**gait, "extra": 1}))
@@ -141,11 +142,12 @@ def test_scans_and_predictions_are_what_the_run_saw(walk):
     assert metadata["ltgad"]["source"] == "simulated UBG-04LX-F01 seed 5"
     assert metadata["sensor"]["MODL"].startswith("UBG-04LX-F01")
     assert json.loads(metadata["models"]["spec"])  # the model spec, as JSON
-    for (message, scan), line in zip(scans, lines):
+    for (message, scan), line in zip(scans, lines, strict=True):
         printed = json.loads(line)
         assert message.publish_time == printed["timestamp_ms"] * 1_000_000
         assert message.log_time == printed["host_time_ns"]
-        assert scan["timestamp"]["sec"] * 1000 + scan["timestamp"]["nsec"] // 1_000_000 == printed["timestamp_ms"]
+        stamp = scan["timestamp"]["sec"] * 1000 + scan["timestamp"]["nsec"] // 1_000_000
+        assert stamp == printed["timestamp_ms"]
         assert len(scan["ranges"]) == 682 and scan["frame_id"] == "laser"
         # Steps 44..725 of ARES 1024 around AFRT 384: the bearings of the first and the last beam.
         assert math.isclose(scan["start_angle"], (44 - 384) * 2 * math.pi / 1024, abs_tol=1e-12)
@@ -155,8 +157,9 @@ def test_scans_and_predictions_are_what_the_run_saw(walk):
         # in the gait message, the same timestamps and segment in both.
         head = line[: line.index(',"legs":')]
         assert track.startswith(head) and gait.startswith(head)
-        assert track[len(head):] == line[len(head):line.index(',"gait":')] + line[line.index(',"latency_us":'):]
-        assert gait[len(head):] == line[line.index(',"gait":'):line.index(',"latency_us":')] + "}"
+        legs_end, gait_end = line.index(',"gait":'), line.index(',"latency_us":')
+        assert track[len(head) :] == line[len(head) : legs_end] + line[gait_end:]
+        assert gait[len(head) :] == line[legs_end:gait_end] + "}"
 
 
 def test_chunks_close_at_least_once_a_second(walk):
@@ -172,7 +175,10 @@ def test_chunks_close_at_least_once_a_second(walk):
 def test_sigkill_leaves_a_file_readable_up_to_the_last_flush(ltgad_bin, tmp_path):
     path = tmp_path / "killed.mcap"
     child = subprocess.Popen(
-        [ltgad_bin, "run", "--record", str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+        [ltgad_bin, "run", "--record", str(path)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
         for line in child.stderr:
@@ -188,7 +194,7 @@ def test_sigkill_leaves_a_file_readable_up_to_the_last_flush(ltgad_bin, tmp_path
     # UBG-04LX-F01 scans every 28 ms; 3.3 s with a flush every second keep at least 2 s.
     assert len(scans) >= 70, len(scans)
     stamps = [s["timestamp"]["sec"] * 1000 + s["timestamp"]["nsec"] // 1_000_000 for s in scans]
-    assert all(b - a == 28 for a, b in zip(stamps, stamps[1:])), "no scan missing before the cut"
+    assert all(b - a == 28 for a, b in zip(stamps, stamps[1:], strict=False)), "none missing before the cut"
     # The raw records stop cleanly after the last whole chunk and its message indexes.
     with open(path, "rb") as f:
         kinds = []
@@ -201,7 +207,10 @@ def test_sigkill_leaves_a_file_readable_up_to_the_last_flush(ltgad_bin, tmp_path
 def test_sigterm_finishes_the_file(ltgad_bin, tmp_path):
     path = tmp_path / "stopped.mcap"
     child = subprocess.Popen(
-        [ltgad_bin, "run", "--record", str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+        [ltgad_bin, "run", "--record", str(path)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     for line in child.stderr:
         if line.startswith("connected to"):
