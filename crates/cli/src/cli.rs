@@ -1,6 +1,8 @@
 //! The command-line grammar (clap derive). Each command's options live with its module.
 
-use crate::commands::{bench, dataset_generate, dataset_info, eval, run, sensor, sim_sensor};
+use crate::commands::{
+    bench, dataset_generate, dataset_info, eval, recording_info, replay, run, sensor, sim_sensor,
+};
 use clap::{Parser, Subcommand};
 
 /// Leg tracking and gait analysis for robotic walkers from a 2D LiDAR.
@@ -22,6 +24,11 @@ pub enum Command {
     Bench(bench::Args),
     /// Tracking and gait accuracy of the models on LTGAD recordings.
     Eval(eval::Args),
+    /// Run a recording's scans through the pipeline again (same models: same predictions).
+    Replay(replay::Args),
+    /// MCAP recordings of `ltgad run --record`: inspect.
+    #[command(subcommand)]
+    Recording(RecordingCommand),
     /// Simulators: a Hokuyo sensor speaking SCIP 2.0.
     #[command(subcommand)]
     Sim(SimCommand),
@@ -56,4 +63,11 @@ pub enum DatasetCommand {
     Info(dataset_info::Args),
     /// Generate a labelled LTGAD recording with the walker simulator.
     Generate(dataset_generate::Args),
+}
+
+/// `ltgad recording ...`
+#[derive(Debug, Subcommand)]
+pub enum RecordingCommand {
+    /// Duration, scans, gaps, sensor, models and size per minute of recordings.
+    Info(recording_info::Args),
 }

@@ -135,6 +135,27 @@ pub fn parse_parameters(fields: &BTreeMap<String, String>) -> Result<Parameters,
     })
 }
 
+/// The sensor version of a `sensor` record (missing keys are empty).
+pub fn parse_version(fields: &BTreeMap<String, String>) -> Version {
+    let get = |key: &str| fields.get(key).cloned().unwrap_or_default();
+    Version {
+        vendor: get("VEND"),
+        product: get("PROD"),
+        firmware: get("FIRM"),
+        protocol: get("PROT"),
+        serial: get("SERI"),
+    }
+}
+
+/// The sensor state (`II`) of a `sensor` record, if it has any.
+pub fn parse_info(fields: &BTreeMap<String, String>) -> Option<Info> {
+    let entries: Vec<(String, String)> = fields
+        .iter()
+        .filter_map(|(k, v)| Some((k.strip_prefix("II.")?.to_string(), v.clone())))
+        .collect();
+    (!entries.is_empty()).then_some(Info { entries })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,6 +174,8 @@ mod tests {
         assert_eq!(fields["SERI"], "H0000");
         assert_eq!(fields["II.STAT"], "Sensor works well.");
         assert_eq!(parse_parameters(&fields), Ok(params));
+        assert_eq!(parse_version(&fields), version);
+        assert_eq!(parse_info(&fields), Some(info));
         let mut broken = fields.clone();
         broken.insert("ARES".into(), "x".into());
         assert_eq!(

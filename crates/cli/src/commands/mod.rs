@@ -4,11 +4,13 @@ pub mod bench;
 pub mod dataset_generate;
 pub mod dataset_info;
 pub mod eval;
+pub mod recording_info;
+pub mod replay;
 pub mod run;
 pub mod sensor;
 pub mod sim_sensor;
 
-use crate::cli::{Command, DatasetCommand, SensorCommand, SimCommand};
+use crate::cli::{Command, DatasetCommand, RecordingCommand, SensorCommand, SimCommand};
 
 /// Runs one parsed command.
 pub fn dispatch(command: Command) -> anyhow::Result<()> {
@@ -16,6 +18,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Replay(args) => replay::run(args),
+        Command::Recording(RecordingCommand::Info(args)) => recording_info::run(args),
         Command::Sim(SimCommand::Sensor(args)) => sim_sensor::run(args),
         Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
         Command::Sensor(SensorCommand::Scan(args)) => sensor::scan(args),

@@ -325,20 +325,22 @@ impl Summary {
 }
 
 /// Per-scan output on stdout.
-struct Output {
+pub struct Output {
     format: Format,
     buf: Vec<u8>,
 }
 
 impl Output {
-    fn new(format: Format) -> Output {
+    /// Output in `format`.
+    pub fn new(format: Format) -> Output {
         Output {
             format,
             buf: Vec::with_capacity(1024),
         }
     }
 
-    fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
+    /// Prints `frame` (jsonl only).
+    pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
         if self.format != Format::Jsonl {
             return Ok(());
         }

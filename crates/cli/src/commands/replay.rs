@@ -1,0 +1,268 @@
+//! `ltgad replay FILE.mcap`: runs the recorded scans through the same pipeline as `ltgad run`,
+//! resetting it where the live run did (the recorded discontinuities and reconnects), and prints
+//! or records what it predicts. With the models of the recording it reproduces the recorded
+//! predictions exactly (the JSON, but for `latency_us`, which measures this run); the summary says
+//! how many did. A truncated file is replayed up to where it is readable.
+
+use crate::models_args::ModelArgs;
+use crate::recording::{self, RecordArgs};
+use crate::status;
+use anyhow::Context;
+use geom::ScanGeometry;
+use infer::{Pipeline, PipelineConfig, ScanInput};
+use record::{metadata, DiagnosticEvent, Entry, Prediction, Reader, RecordError, RecorderOptions};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Options.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The recording.
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub models: ModelArgs,
+    /// Replay speed: 1 (real time), N (N times faster) or max (as fast as the pipeline runs).
+    #[arg(long, value_name = "1|N|max", default_value = "max")]
+    pub speed: Speed,
+    /// Output: a status line per second of replayed time (text) or one JSON object per scan.
+    #[arg(long, value_enum, default_value_t = crate::commands::run::Format::Text)]
+    pub format: crate::commands::run::Format,
+    #[command(flatten)]
+    pub record: RecordArgs,
+}
+
+/// How fast to replay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Speed {
+    /// This many times real time.
+    Times(f64),
+    /// As fast as possible.
+    Max,
+}
+
+impl std::str::FromStr for Speed {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Speed, String> {
+        if s.eq_ignore_ascii_case("max") {
+            return Ok(Speed::Max);
+        }
+        match s.parse::<f64>() {
+            Ok(v) if v > 0.0 && v.is_finite() => Ok(Speed::Times(v)),
+            _ => Err(format!("{s:?} is not a speed: 1, a factor > 0, or max")),
+        }
+    }
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let models = args.models.load()?;
+    let models_fields = recording::models_fields(&models, &args.models.dir()?);
+    let mut reader = Reader::open(&args.file)?;
+    // The run record comes first: it says how the laser was mounted.
+    let mut entries = Vec::new();
+    let mounting = loop {
+        match reader.next() {
+            Some(Ok(Entry::Metadata { name, fields })) if name == metadata::RUN => {
+                let text = fields.get("mounting").map_or("", String::as_str);
+                let mounting = metadata::parse_mounting(text).map_err(|e| {
+                    anyhow::anyhow!("{}: the ltgad record's mounting: {e}", args.file.display())
+                })?;
+                break mounting;
+            }
+            Some(Ok(other)) => entries.push(other),
+            Some(Err(e)) => return Err(e.into()),
+            None => anyhow::bail!(
+                "{}: no ltgad metadata record (not a recording of ltgad)",
+                args.file.display()
+            ),
+        }
+    };
+    let mut pipeline = Pipeline::new(
+        models,
+        PipelineConfig {
+            mounting,
+            ..PipelineConfig::default()
+        },
+    )?;
+    let source = format!("replay of {}", args.file.display());
+    let run = recording::run_info(mounting, &[("source", source)]);
+    let options = RecorderOptions {
+        block_when_full: true,
+        ..RecorderOptions::default()
+    };
+    let recorder = args.record.start(run, options)?;
+    if let Some(r) = &recorder {
+        r.models(models_fields);
+    }
+    let mut out = crate::commands::run::Output::new(args.format);
+    let window = status::shared();
+    let counters = scip::Counters::default();
+    let mut replay = Replay::default();
+    let mut geometry: Option<ScanGeometry> = None;
+    let mut last_frame: Option<Prediction> = None;
+    let started = Instant::now();
+    let mut first_host: Option<u64> = None;
+    let mut next_status_ns = 0;
+    let mut ended = None;
+    for entry in entries.into_iter().map(Ok).chain(reader.by_ref()) {
+        let entry = match entry {
+            Ok(entry) => entry,
+            Err(e) => {
+                ended = Some(e);
+                break;
+            }
+        };
+        match entry {
+            Entry::Metadata { name, fields } if name == metadata::SENSOR => {
+                let parameters = metadata::parse_parameters(&fields)
+                    .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
+                geometry = Some(ScanGeometry::from(&parameters));
+                if let Some(r) = &recorder {
+                    let info = metadata::parse_info(&fields);
+                    r.sensor(
+                        &parameters,
+                        &metadata::parse_version(&fields),
+                        info.as_ref(),
+                    );
+                }
+            }
+            Entry::Diagnostics(d) => {
+                if matches!(
+                    d.event,
+                    DiagnosticEvent::Discontinuity | DiagnosticEvent::Reconnected
+                ) {
+                    pipeline.reset();
+                    replay.resets += 1;
+                }
+                if let (Some(r), true) = (&recorder, d.event != DiagnosticEvent::Periodic) {
+                    r.event_at(d.event, d.detail, d.host_time_ns);
+                }
+            }
+            Entry::Scan(scan) => {
+                let Some(geometry) = geometry.as_ref() else {
+                    anyhow::bail!("{}: a scan before any sensor record", args.file.display());
+                };
+                let first = *first_host.get_or_insert(scan.host_time_ns);
+                if let Speed::Times(factor) = args.speed {
+                    let due = Duration::from_nanos(scan.host_time_ns.saturating_sub(first));
+                    let due = started + due.div_f64(factor);
+                    std::thread::sleep(due.saturating_duration_since(Instant::now()));
+                }
+                if let Some(r) = &recorder {
+                    r.scan_values(
+                        scan.sensor_time_ms,
+                        scan.host_time_ns,
+                        scan.first_step,
+                        scan.cluster,
+                        &scan.ranges_mm,
+                        &scan.intensities,
+                    );
+                }
+                let input = ScanInput {
+                    ranges_mm: &scan.ranges_mm,
+                    first_step: scan.first_step,
+                    last_step: scan.first_step
+                        + (scan.ranges_mm.len().max(1) as u32 * scan.cluster.max(1))
+                        - 1,
+                    cluster: scan.cluster,
+                    sensor_time_ms: scan.sensor_time_ms,
+                    host_time_ns: scan.host_time_ns,
+                };
+                replay.scans += 1;
+                match pipeline.push_scan(geometry, &input) {
+                    Ok(frame) => {
+                        let prediction = recording::prediction_of(frame);
+                        if let Some(r) = &recorder {
+                            r.prediction(&prediction);
+                        }
+                        out.frame(frame)?;
+                        if args.format == crate::commands::run::Format::Text {
+                            window.lock().expect("status window").scan(frame);
+                            if scan.host_time_ns >= next_status_ns {
+                                next_status_ns = scan.host_time_ns + 1_000_000_000;
+                                let mut w = window.lock().expect("status window");
+                                println!("{}", status::line(&mut w, &counters, Instant::now(), 0));
+                            }
+                        }
+                        last_frame = Some(prediction);
+                    }
+                    Err(err) => {
+                        replay.rejected += 1;
+                        if replay.rejected <= 10 {
+                            eprintln!("scan skipped: {err}");
+                        }
+                        last_frame = None;
+                    }
+                }
+            }
+            Entry::Prediction(recorded) => replay.compare(&recorded, last_frame.as_ref()),
+            _ => {}
+        }
+    }
+    if let Some(r) = recorder {
+        recording::finish(r);
+    }
+    eprintln!("{}", replay.summary(&args.file));
+    match ended {
+        None => Ok(()),
+        Some(e @ RecordError::Truncated { .. }) => {
+            eprintln!("ltgad: warning: {e}; replayed what came before");
+            Ok(())
+        }
+        Some(e) => Err(e).context("the recording is damaged; replayed what came before"),
+    }
+}
+
+/// Counts of a replay.
+#[derive(Debug, Default)]
+struct Replay {
+    scans: u64,
+    rejected: u64,
+    resets: u64,
+    recorded: u64,
+    reproduced: u64,
+    first_difference: Option<(String, String)>,
+}
+
+impl Replay {
+    /// Compares a recorded prediction with the replayed one of the same scan (`latency_us` aside).
+    fn compare(&mut self, recorded: &Prediction, replayed: Option<&Prediction>) {
+        self.recorded += 1;
+        let text = |p: &Prediction| {
+            serde_json::to_string(&Prediction {
+                latency_us: 0,
+                ..*p
+            })
+        };
+        let (want, got) = (text(recorded), replayed.map(text));
+        match (want, got) {
+            (Ok(want), Some(Ok(got))) if want == got => self.reproduced += 1,
+            (Ok(want), got) => {
+                let got = got.and_then(Result::ok).unwrap_or_else(|| "nothing".into());
+                self.first_difference.get_or_insert((want, got));
+            }
+            _ => {}
+        }
+    }
+
+    fn summary(&self, file: &std::path::Path) -> String {
+        let mut s = format!(
+            "replayed {} scans of {} ({} resets, {} skipped)",
+            self.scans,
+            file.display(),
+            self.resets,
+            self.rejected
+        );
+        if self.recorded > 0 {
+            s += &format!(
+                "; {} of {} recorded predictions reproduced exactly (latency aside)",
+                self.reproduced, self.recorded
+            );
+        }
+        if let Some((want, got)) = &self.first_difference {
+            s += &format!("\nfirst difference:\n  recorded {want}\n  replayed {got}");
+        }
+        s
+    }
+}

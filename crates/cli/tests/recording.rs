@@ -1,0 +1,230 @@
+//! Recordings end to end: `ltgad run --record` over a connection that drops, `ltgad replay`
+//! reproducing its predictions byte for byte (latency aside, which measures each run), and
+//! `ltgad recording info` on complete, truncated and damaged files.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn ltgad() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ltgad"))
+}
+
+fn ok(out: &Output) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{stderr}");
+    stderr
+}
+
+/// The JSON lines of stdout with `"latency_us":N` cut out, as text.
+fn lines_without_latency(stdout: &[u8]) -> Vec<String> {
+    String::from_utf8_lossy(stdout)
+        .lines()
+        .map(|l| {
+            let at = l.rfind(",\"latency_us\":").unwrap_or_else(|| panic!("{l}"));
+            l[..at].to_string()
+        })
+        .collect()
+}
+
+/// 90 scans of the simulated walker over TCP with the link dropped after 40, recorded to `path`.
+fn record_dropped_run(path: &Path) -> Vec<String> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let mut sensor = ltgad()
+        .args(["sim", "sensor", "--tcp", &addr, "--scene", "walker"])
+        .args(["--drop-after", "40"])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    let out = ltgad()
+        .args(["run", "--tcp", &addr, "--scans", "90", "--format", "jsonl"])
+        .arg("--record")
+        .arg(path)
+        .output()
+        .unwrap();
+    let _ = sensor.kill();
+    let _ = sensor.wait();
+    let stderr = ok(&out);
+    assert!(stderr.contains("reconnected to"), "{stderr}");
+    lines_without_latency(&out.stdout)
+}
+
+fn info(path: &Path) -> serde_json::Value {
+    let out = ltgad()
+        .args(["recording", "info", "--json"])
+        .arg(path)
+        .output()
+        .unwrap();
+    ok(&out);
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn replay_reproduces_a_recorded_run_across_a_dropped_connection() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walk.mcap");
+    let live = record_dropped_run(&path);
+    assert_eq!(live.len(), 90);
+    assert!(
+        live.iter().any(|l| !l.contains("\"segment\":0,")),
+        "a second segment"
+    );
+
+    let out = ltgad()
+        .args(["replay", "--format", "jsonl"])
+        .arg(&path)
+        .arg("--record")
+        .arg(dir.path().join("again.mcap"))
+        .output()
+        .unwrap();
+    let stderr = ok(&out);
+    assert_eq!(lines_without_latency(&out.stdout), live);
+    assert!(
+        stderr.contains("90 of 90 recorded predictions reproduced exactly"),
+        "{stderr}"
+    );
+    // The replay's own recording replays to the same predictions again.
+    let out = ltgad()
+        .arg("replay")
+        .arg(dir.path().join("again.mcap"))
+        .output()
+        .unwrap();
+    let stderr = ok(&out);
+    assert!(
+        stderr.contains("90 of 90 recorded predictions reproduced exactly"),
+        "{stderr}"
+    );
+
+    let i = info(&path);
+    assert_eq!(
+        (i["status"].as_str(), i["scans"].as_u64()),
+        (Some("complete"), Some(90))
+    );
+    assert_eq!(i["predictions"], 90);
+    assert!(i["discontinuities"].as_u64().unwrap() >= 1, "{i}");
+    assert!(i["segments"].as_u64().unwrap() >= 2, "{i}");
+    assert!(
+        i["gaps"].as_u64().unwrap() >= 1,
+        "the reconnect is a gap: {i}"
+    );
+    assert!(
+        (i["scan_period_ms"].as_f64().unwrap() - 28.0).abs() < 1.0,
+        "{i}"
+    );
+    assert!(
+        i["sensor"].as_str().unwrap().starts_with("UBG-04LX-F01"),
+        "{i}"
+    );
+    assert!(
+        i["models"].as_str().unwrap().starts_with("tracker.onnx "),
+        "{i}"
+    );
+}
+
+#[test]
+fn truncated_files_replay_up_to_the_cut_and_damaged_ones_fail_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walk.mcap");
+    let out = ltgad()
+        .args([
+            "run",
+            "--simulate",
+            "--scans",
+            "80",
+            "--seed",
+            "2",
+            "--format",
+            "jsonl",
+        ])
+        .arg("--record")
+        .arg(&path)
+        .output()
+        .unwrap();
+    ok(&out);
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = dir.path().join("cut.mcap");
+    // A third in: past the schemas, inside the scans (the summary repeats the schemas at the end).
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    let i = info(&cut);
+    assert!(
+        i["status"].as_str().unwrap().starts_with("truncated: "),
+        "{i}"
+    );
+    let scans = i["scans"].as_u64().unwrap();
+    assert!((10..80).contains(&scans), "{i}");
+
+    let out = ltgad().arg("replay").arg(&cut).output().unwrap();
+    let stderr = ok(&out);
+    assert!(
+        stderr.contains(&format!("replayed {scans} scans")),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("truncated") && stderr.contains("cut.mcap"),
+        "{stderr}"
+    );
+
+    let mut damaged = bytes.clone();
+    let middle = damaged.len() / 2;
+    for b in &mut damaged[middle..middle + 64] {
+        *b ^= 0x5a;
+    }
+    let bad = dir.path().join("damaged.mcap");
+    std::fs::write(&bad, &damaged).unwrap();
+    let out = ltgad().arg("replay").arg(&bad).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("damaged.mcap") && stderr.contains("byte"),
+        "{stderr}"
+    );
+    let i = info(&bad);
+    assert!(
+        i["status"].as_str().unwrap().starts_with("damaged: "),
+        "{i}"
+    );
+
+    let out = ltgad()
+        .arg("replay")
+        .arg(dir.path().join("missing.mcap"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.mcap"));
+}
+
+#[test]
+fn replay_speed_paces_the_scans() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walk.mcap");
+    let out = ltgad()
+        .args(["run", "--simulate", "--scans", "60", "--format", "jsonl"])
+        .arg("--record")
+        .arg(&path)
+        .output()
+        .unwrap();
+    ok(&out);
+    let span = info(&path)["duration_s"].as_f64().unwrap();
+    let start = Instant::now();
+    let out = ltgad()
+        .args(["replay", "--speed", "4"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    ok(&out);
+    let took = start.elapsed().as_secs_f64();
+    assert!(took >= span / 4.0, "{took} s for {span} s at 4x");
+    let out = ltgad()
+        .args(["replay", "--speed", "fast"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a speed"));
+}
