@@ -1,7 +1,8 @@
 //! The command-line grammar (clap derive). Each command's options live with its module.
 
 use crate::commands::{
-    bench, dataset_generate, dataset_info, eval, recording_info, replay, run, sensor, sim_sensor,
+    bench, dataset_generate, dataset_info, eval, export, import, recording_info, replay, run,
+    sensor, sim_sensor,
 };
 use clap::{Parser, Subcommand};
 
@@ -29,6 +30,10 @@ pub enum Command {
     /// MCAP recordings of `ltgad run --record`: inspect.
     #[command(subcommand)]
     Recording(RecordingCommand),
+    /// An LTGAD-format recording (points) as an MCAP recording (scans of a nominal sensor).
+    Import(import::Args),
+    /// An MCAP recording's scans (and predictions, as starting labels) as an LTGAD recording.
+    Export(export::Args),
     /// Simulators: a Hokuyo sensor speaking SCIP 2.0.
     #[command(subcommand)]
     Sim(SimCommand),

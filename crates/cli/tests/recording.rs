@@ -228,3 +228,100 @@ fn replay_speed_paces_the_scans() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a speed"));
 }
+
+#[test]
+fn import_export_round_trip_and_replay_of_an_ltgad_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    let (sim, mcap, back, predicted) = (
+        dir.path().join("sim"),
+        dir.path().join("sim.mcap"),
+        dir.path().join("back"),
+        dir.path().join("predicted.mcap"),
+    );
+    let out = ltgad()
+        .args([
+            "dataset", "generate", "--frames", "200", "--seed", "8", "--out",
+        ])
+        .arg(&sim)
+        .output()
+        .unwrap();
+    ok(&out);
+    let out = ltgad()
+        .arg("import")
+        .arg(&sim)
+        .arg("--out")
+        .arg(&mcap)
+        .output()
+        .unwrap();
+    ok(&out);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    // The simulator casts the nominal layout's own beams: the round trip is exact.
+    assert!(stdout.contains("0 points shared a beam"), "{stdout}");
+    assert!(stdout.contains("max 0.00 mm"), "{stdout}");
+    let i = info(&mcap);
+    assert_eq!(
+        (i["scans"].as_u64(), i["status"].as_str()),
+        (Some(200), Some("complete"))
+    );
+
+    let out = ltgad()
+        .arg("export")
+        .arg(&mcap)
+        .arg("--ltgad")
+        .arg(&back)
+        .output()
+        .unwrap();
+    ok(&out);
+    let original = dataset::read_recording(&sim).unwrap();
+    let exported = dataset::read_recording(&back).unwrap();
+    assert_eq!(exported.frame_starts, original.frame_starts);
+    let worst = original
+        .points
+        .iter()
+        .zip(&exported.points)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0f32, f32::max);
+    assert!(
+        worst < 6e-4,
+        "points moved by up to {worst} m (ranges are whole mm)"
+    );
+    assert!(
+        exported.centers.iter().all(|c| *c == [0.0; 4]),
+        "no predictions, no labels"
+    );
+    assert!(exported.gait.is_none());
+    assert_eq!(exported.segments, original.segments);
+
+    // Replayed with the models, the import gets predictions; exported again, they become labels.
+    let out = ltgad()
+        .arg("replay")
+        .arg(&mcap)
+        .arg("--record")
+        .arg(&predicted)
+        .output()
+        .unwrap();
+    ok(&out);
+    let out = ltgad()
+        .arg("export")
+        .arg(&predicted)
+        .arg("--ltgad")
+        .arg(&back)
+        .output()
+        .unwrap();
+    ok(&out);
+    let labelled = dataset::read_recording(&back).unwrap();
+    assert_eq!(labelled.frames(), 200);
+    let gait = labelled.gait.as_ref().expect("predicted phases");
+    assert!(gait.iter().all(|c| (1..=4).contains(c)));
+    // The predicted centres sit near the simulator's labels.
+    let near = labelled
+        .centers
+        .iter()
+        .zip(&original.centers)
+        .filter(|(p, t)| (p[0] - t[0]).hypot(p[1] - t[1]) < 0.1)
+        .count();
+    assert!(
+        near >= 150,
+        "only {near} of 200 predicted right legs within 10 cm"
+    );
+}

@@ -78,6 +78,44 @@ impl ScanGeometry {
     }
 }
 
+impl ScanGeometry {
+    /// The inverse of [`ScanGeometry::points_into`] for cluster 1: the ranges (mm) of the beams
+    /// `first_step..first_step + out.len()` that would have produced `points` (walker frame, m).
+    /// Each point goes to the beam nearest its bearing; where several share a beam the nearest
+    /// point wins, as a laser sees it. Beams without a point, and points off the beams or outside
+    /// `[DMIN, DMAX]`, are 0 (no return). Returns how many points were not kept.
+    pub fn ranges_from_points(
+        &self,
+        mounting: &Mounting,
+        first_step: u32,
+        points: impl IntoIterator<Item = [f64; 2]>,
+        out: &mut [u32],
+    ) -> usize {
+        out.fill(0);
+        let mut lost = 0;
+        let steps_per_radian = f64::from(self.ares) / TAU;
+        for p in points {
+            let (theta, d) = mounting.from_walker(p);
+            let step =
+                (theta * steps_per_radian + f64::from(self.afrt)).round() - f64::from(first_step);
+            let mm = (d * 1000.0).round();
+            let slot = (step >= 0.0 && step < out.len() as f64).then(|| step as usize);
+            match slot {
+                Some(i) if self.is_valid_range(mm as u32) && mm <= f64::from(u32::MAX) => {
+                    if out[i] != 0 {
+                        lost += 1;
+                    }
+                    if out[i] == 0 || (mm as u32) < out[i] {
+                        out[i] = mm as u32;
+                    }
+                }
+                _ => lost += 1,
+            }
+        }
+        lost
+    }
+}
+
 /// How the laser is mounted on the walker.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mounting {
@@ -118,6 +156,18 @@ impl Mounting {
     pub fn to_walker(&self, theta: f64, d: f64) -> [f64; 2] {
         let (o, dir) = self.beam(theta);
         [o[0] + d * dir[0], o[1] + d * dir[1]]
+    }
+
+    /// The step angle and range (m) of the beam through walker-frame point `p`: the inverse of
+    /// [`Mounting::to_walker`], with the angle in `(−π, π]`.
+    pub fn from_walker(&self, p: [f64; 2]) -> (f64, f64) {
+        let (dx, dy) = (p[0] - self.offset[0], p[1] - self.offset[1]);
+        let phi = (-dx).atan2(dy);
+        let sign = if self.upside_down { -1.0 } else { 1.0 };
+        let theta = sign * (phi - self.yaw);
+        // Back into (−π, π].
+        let theta = theta - TAU * ((theta + std::f64::consts::PI) / TAU).ceil() + TAU;
+        (theta, dx.hypot(dy))
     }
 
     /// The laser's frame in the walker frame (with `z` up), for 3D tools: the translation and the
@@ -219,6 +269,41 @@ mod tests {
                     assert!(p[2].abs() < 1e-12);
                 }
             }
+        }
+    }
+
+    #[test]
+    fn points_back_to_ranges() {
+        let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+        for m in [
+            Mounting::default(),
+            Mounting {
+                upside_down: true,
+                yaw: 0.3,
+                offset: [0.02, -0.1],
+            },
+        ] {
+            let ranges: Vec<u32> = (0..682).map(|i| 300 + (i * 7) % 5000).collect();
+            let mut points = Vec::new();
+            g.points_into(&m, 44, 1, &ranges, &mut points);
+            let (theta, d) = m.from_walker(points[10]);
+            assert!((theta - g.step_angle(54.0)).abs() < 1e-9 && (d - 0.37).abs() < 1e-9);
+            let mut back = vec![0; 682];
+            assert_eq!(
+                g.ranges_from_points(&m, 44, points.iter().copied(), &mut back),
+                0
+            );
+            assert_eq!(back, ranges);
+            // A nearer point on a beam wins; a point behind the laser is lost.
+            let near = m.to_walker(g.step_angle(100.0), 0.25);
+            let behind = m.to_walker(std::f64::consts::PI, 1.0);
+            let lost = g.ranges_from_points(
+                &m,
+                44,
+                points.iter().copied().chain([near, behind]),
+                &mut back,
+            );
+            assert_eq!((lost, back[56]), (2, 250));
         }
     }
 

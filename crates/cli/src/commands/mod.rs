@@ -4,6 +4,8 @@ pub mod bench;
 pub mod dataset_generate;
 pub mod dataset_info;
 pub mod eval;
+pub mod export;
+pub mod import;
 pub mod recording_info;
 pub mod replay;
 pub mod run;
@@ -19,6 +21,8 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Replay(args) => replay::run(args),
+        Command::Import(args) => import::run(args),
+        Command::Export(args) => export::run(args),
         Command::Recording(RecordingCommand::Info(args)) => recording_info::run(args),
         Command::Sim(SimCommand::Sensor(args)) => sim_sensor::run(args),
         Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
