@@ -246,3 +246,41 @@ def test_a_full_disk_stops_the_recording_and_tracking_goes_on(ltgad_bin, tmp_pat
     messages, error = messages_until_error(path)
     assert path.stat().st_size <= limit and error is not None
     assert sum(c.topic == "/scan" for _, c, _ in messages) >= 35
+
+
+def test_read_mcap_gives_the_recording_as_arrays(walk, tmp_path):
+    import ltgad
+    import numpy as np
+
+    path, lines = walk
+    rec = ltgad.read_mcap(path)
+    assert rec["error"] is None
+    scans, predictions = rec["scans"], rec["predictions"]
+    assert scans["ranges_mm"].shape == (100, 682) and scans["ranges_mm"].dtype == np.uint32
+    assert (scans["first_step"] == 44).all() and (scans["cluster"] == 1).all()
+    with open(path, "rb") as f:
+        recorded = [json.loads(m.data) for _, c, m in make_reader(f).iter_messages(topics=["/scan"])]
+    want = np.array([[round(r * 1000) for r in s["ranges"]] for s in recorded], dtype=np.uint32)
+    assert (scans["ranges_mm"] == want).all()
+    printed = [json.loads(line) for line in lines]
+    assert (predictions["timestamp_ms"] == [p["timestamp_ms"] for p in printed]).all()
+    assert (scans["host_time_ns"] == [p["host_time_ns"] for p in printed]).all()
+    for k, side in enumerate(["right", "left"]):
+        legs = np.array([[p["legs"][side][key] for key in ("x", "y", "vx", "vy")] for p in printed])
+        assert (predictions["legs"][:, k, :] == legs).all(), side
+        conf = np.array([p["legs"][side]["confidence"] for p in printed], dtype=np.float32)
+        assert (predictions["confidence"][:, k] == conf).all()
+    assert (predictions["gait_code"] == [p["gait"]["code"] for p in printed]).all()
+    assert predictions["probabilities"].shape == (100, 4)
+    assert rec["metadata"]["sensor"][0]["MODL"].startswith("UBG-04LX-F01")
+    assert [e[1] for e in rec["events"]][:1] == ["connected"]
+
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 3])
+    partial = ltgad.read_mcap(cut)
+    assert "truncated" in partial["error"] and "cut.mcap" in partial["error"]
+    assert 0 < len(partial["scans"]["ranges_mm"]) < 100
+    with pytest.raises(ltgad.RecordingError, match="truncated"):
+        ltgad.read_mcap(cut, strict=True)
+    with pytest.raises(ltgad.RecordingError, match="missing.mcap"):
+        ltgad.read_mcap(tmp_path / "missing.mcap")

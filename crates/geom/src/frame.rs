@@ -99,7 +99,7 @@ impl ScanGeometry {
             let step =
                 (theta * steps_per_radian + f64::from(self.afrt)).round() - f64::from(first_step);
             let mm = (d * 1000.0).round();
-            let slot = (step >= 0.0 && step < out.len() as f64).then(|| step as usize);
+            let slot = (step >= 0.0 && step < out.len() as f64).then_some(step as usize);
             match slot {
                 Some(i) if self.is_valid_range(mm as u32) && mm <= f64::from(u32::MAX) => {
                     if out[i] != 0 {

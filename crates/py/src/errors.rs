@@ -31,6 +31,13 @@ create_exception!(
 
 create_exception!(
     ltgad,
+    RecordingError,
+    LtgadError,
+    "An MCAP recording could not be read; the message names the file and what is wrong where."
+);
+
+create_exception!(
+    ltgad,
     InferenceError,
     LtgadError,
     "The inference runtime failed: no ONNX Runtime, models missing, corrupt or mismatched, bad input."
@@ -49,6 +56,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LabelError", py.get_type::<LabelError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("InferenceError", py.get_type::<InferenceError>())?;
+    m.add("RecordingError", py.get_type::<RecordingError>())?;
     Ok(())
 }
 

@@ -1,12 +1,13 @@
 //! The `ltgad._ltgad` extension module: the project's conventions, LTGAD dataset I/O, the
 //! walker simulator and the inference pipeline for Python code. A thin layer: every computation is a call into
-//! `geom`, `dataset`, `walker` or `infer`; this crate only converts arrays and errors.
+//! `geom`, `dataset`, `walker`, `infer` or `record`; this crate only converts arrays and errors.
 #![deny(missing_docs)]
 
 mod arrays;
 mod conventions;
 mod errors;
 mod frames;
+mod mcap;
 mod recording;
 mod simulate;
 mod tracker;
@@ -19,6 +20,7 @@ fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     conventions::register(m)?;
     frames::register(m)?;
+    mcap::register(m)?;
     recording::register(m)?;
     simulate::register(m)?;
     tracker::register(m)?;

@@ -1,5 +1,5 @@
-"""ltgad: the project's conventions, LTGAD dataset I/O, the walker simulator and the inference
-pipeline (`Tracker`, the same Rust code as `ltgad run`), from Rust.
+"""ltgad: the project's conventions, LTGAD dataset I/O, MCAP recordings (`read_mcap`), the walker
+simulator and the inference pipeline (`Tracker`, the same Rust code as `ltgad run`), from Rust.
 
 Every convention (walker frame, 112x112 occupancy raster, 7x7x6 label grid, gait codes, mirror)
 is implemented once in Rust and reached from Python only through these functions, so training,
@@ -19,6 +19,7 @@ from ltgad._ltgad import (
     LabelError,
     LtgadError,
     Recording,
+    RecordingError,
     SimulationError,
     Tracker,
     cells_to_centers,
@@ -27,6 +28,7 @@ from ltgad._ltgad import (
     encode_labels,
     mirror,
     rasterize,
+    read_mcap,
     read_recording,
     scan_to_points,
     shift,
@@ -48,6 +50,7 @@ __all__ = [
     "LabelError",
     "LtgadError",
     "Recording",
+    "RecordingError",
     "SimulationError",
     "Tracker",
     "cells_to_centers",
@@ -56,6 +59,7 @@ __all__ = [
     "encode_labels",
     "mirror",
     "rasterize",
+    "read_mcap",
     "read_recording",
     "scan_to_points",
     "shift",
