@@ -22,6 +22,8 @@
 //!   everything up to the last flush. [`Destination::Directory`] starts a new file every
 //!   `split` interval.
 //! - [`McapSink`] is the writer underneath, for callers that want no thread (import tools).
+//! - [`Encoder`] gives the JSON of each channel's messages, for publishing them elsewhere (the
+//!   live view) exactly as recorded.
 //! - [`Reader`] streams a file back as typed [`Entry`] values; a truncated or corrupt file gives
 //!   what is readable and then one [`RecordError`] naming what is wrong and where.
 //!
@@ -57,6 +59,7 @@
 #![deny(missing_docs)]
 
 pub mod channels;
+pub mod encode;
 mod error;
 pub mod foxglove;
 pub mod metadata;
@@ -67,6 +70,7 @@ mod recorder;
 mod sink;
 
 pub use channels::Topic;
+pub use encode::Encoder;
 pub use error::RecordError;
 pub use metadata::RunInfo;
 pub use naming::file_name_for;

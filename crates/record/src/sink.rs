@@ -2,15 +2,14 @@
 //! calling thread. [`crate::Recorder`] runs one on its own thread.
 
 use crate::channels::{Topic, MESSAGE_ENCODING, SCHEMA_ENCODING};
+use crate::encode::Encoder;
 use crate::error::RecordError;
-use crate::foxglove::{FrameTransform, LaserScanOut, LegScene};
 use crate::metadata::{sensor_fields, RunInfo, MODELS, RUN, SENSOR};
 use crate::naming::rfc3339;
 use crate::prediction::{Diagnostics, Prediction};
-use geom::ScanGeometry;
+use geom::{Mounting, ScanGeometry};
 use mcap::records::{MessageHeader, Metadata};
 use scip::{Info, Parameters, Version};
-use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
@@ -77,21 +76,54 @@ impl Seek for Durable {
     }
 }
 
-/// One recording file being written. Chunks are closed by [`McapSink::flush`] (or when they
-/// reach 1 MiB); until then their messages are only in memory.
-pub struct McapSink {
+/// The MCAP writer of one file and what it has written.
+struct Output {
     path: PathBuf,
     writer: mcap::Writer<Durable>,
     flushed: Arc<AtomicU64>,
     channels: BTreeMap<Topic, u16>,
     sequence: u32,
     last_log_time: u64,
-    geometry: Option<ScanGeometry>,
-    transform: FrameTransform,
-    transform_due: bool,
-    buffer: Vec<u8>,
-    messages: u64,
     first_log_time: Option<u64>,
+    messages: u64,
+}
+
+impl Output {
+    /// Writes one encoded message to `topic`. Log times never decrease: a host clock stepped back
+    /// repeats the last log time. Publish times are the sensor's clock.
+    fn put(
+        &mut self,
+        topic: Topic,
+        host_time_ns: u64,
+        sensor_time_ms: u64,
+        data: &[u8],
+    ) -> Result<(), RecordError> {
+        let log_time = host_time_ns.max(self.last_log_time);
+        let header = MessageHeader {
+            channel_id: self.channels[&topic],
+            sequence: self.sequence,
+            log_time,
+            publish_time: sensor_time_ms.saturating_mul(1_000_000),
+        };
+        self.writer
+            .write_to_known_channel(&header, data)
+            .map_err(|e| RecordError::write(&self.path, e))?;
+        self.sequence = self.sequence.wrapping_add(1);
+        self.last_log_time = log_time;
+        self.first_log_time.get_or_insert(log_time);
+        self.messages += 1;
+        Ok(())
+    }
+}
+
+/// One recording file being written. Chunks are closed by [`McapSink::flush`] (or when they
+/// reach 1 MiB); until then their messages are only in memory.
+pub struct McapSink {
+    out: Output,
+    geometry: Option<ScanGeometry>,
+    mounting: Mounting,
+    transform_due: bool,
+    encoder: Encoder,
 }
 
 impl McapSink {
@@ -137,18 +169,20 @@ impl McapSink {
             channels.insert(topic, id);
         }
         let mut sink = McapSink {
-            path,
-            writer,
-            flushed,
-            channels,
-            sequence: 0,
-            last_log_time: 0,
+            out: Output {
+                path,
+                writer,
+                flushed,
+                channels,
+                sequence: 0,
+                last_log_time: 0,
+                first_log_time: None,
+                messages: 0,
+            },
             geometry: None,
-            transform: FrameTransform::of(&run.mounting),
+            mounting: run.mounting,
             transform_due: true,
-            buffer: Vec::with_capacity(16 << 10),
-            messages: 0,
-            first_log_time: None,
+            encoder: Encoder::new(),
         };
         sink.metadata(RUN, run.fields(&rfc3339(started_ns)))?;
         Ok(sink)
@@ -156,22 +190,23 @@ impl McapSink {
 
     /// The file.
     pub fn path(&self) -> &Path {
-        &self.path
+        &self.out.path
     }
 
     /// Bytes in the file as of the last flush.
     pub fn bytes(&self) -> u64 {
-        self.flushed.load(Ordering::Relaxed)
+        self.out.flushed.load(Ordering::Relaxed)
     }
 
     /// Messages written so far.
     pub fn messages(&self) -> u64 {
-        self.messages
+        self.out.messages
     }
 
     /// Log time of the first and the last message, if any.
     pub fn log_time_span(&self) -> Option<(u64, u64)> {
-        self.first_log_time.map(|first| (first, self.last_log_time))
+        let o = &self.out;
+        o.first_log_time.map(|first| (first, o.last_log_time))
     }
 
     /// Writes a metadata record.
@@ -184,9 +219,10 @@ impl McapSink {
             name: name.into(),
             metadata: fields,
         };
-        self.writer
+        self.out
+            .writer
             .write_metadata(&record)
-            .map_err(|e| RecordError::write(&self.path, e))
+            .map_err(|e| RecordError::write(&self.out.path, e))
     }
 
     /// Writes the `sensor` record; the scans that follow are laid out with these parameters.
@@ -217,10 +253,11 @@ impl McapSink {
         intensities: &[u32],
     ) -> Result<(), RecordError> {
         let geometry = self.geometry.ok_or_else(|| RecordError::Write {
-            path: self.path.clone(),
+            path: self.out.path.clone(),
             reason: "a scan before the sensor's parameters (call sensor() first)".into(),
         })?;
-        let message = LaserScanOut::new(
+        self.transform_if_due(host_time_ns, sensor_time_ms)?;
+        let data = self.encoder.scan(
             &geometry,
             sensor_time_ms,
             first_step,
@@ -228,88 +265,66 @@ impl McapSink {
             ranges_mm,
             intensities,
         );
-        self.write(Topic::Scan, host_time_ns, sensor_time_ms, &message)
+        self.out
+            .put(Topic::Scan, host_time_ns, sensor_time_ms, data)
     }
 
     /// Writes one prediction: `/legs` (the scene), `/legs/track` and `/gait`, logged at the
     /// scan's host time.
     pub fn prediction(&mut self, p: &Prediction) -> Result<(), RecordError> {
-        self.write(
-            Topic::Legs,
-            p.host_time_ns,
-            p.timestamp_ms,
-            &LegScene::of(p),
-        )?;
-        self.write(Topic::Track, p.host_time_ns, p.timestamp_ms, &p.track())?;
-        self.write(
-            Topic::Gait,
-            p.host_time_ns,
-            p.timestamp_ms,
-            &p.gait_message(),
-        )
+        let (host, sensor) = (p.host_time_ns, p.timestamp_ms);
+        self.transform_if_due(host, sensor)?;
+        self.out
+            .put(Topic::Legs, host, sensor, self.encoder.scene(p))?;
+        self.out
+            .put(Topic::Track, host, sensor, self.encoder.track(p))?;
+        self.out
+            .put(Topic::Gait, host, sensor, self.encoder.gait(p))
     }
 
     /// Writes one `/diagnostics` message, logged at its host time.
     pub fn diagnostics(&mut self, d: &Diagnostics) -> Result<(), RecordError> {
-        self.write(Topic::Diagnostics, d.host_time_ns, d.timestamp_ms, d)
+        let (host, sensor) = (d.host_time_ns, d.timestamp_ms);
+        self.transform_if_due(host, sensor)?;
+        let data = self.encoder.diagnostics(d);
+        self.out.put(Topic::Diagnostics, host, sensor, data)
     }
 
     /// Closes the open chunk and hands the file everything written so far (synced with
     /// [`SinkOptions::sync`]). The next chunk starts with the `/tf` transform again, so every
     /// readable prefix and every chunk a viewer seeks to has it.
     pub fn flush(&mut self) -> Result<(), RecordError> {
-        self.writer
+        self.out
+            .writer
             .flush()
-            .map_err(|e| RecordError::write(&self.path, e))?;
+            .map_err(|e| RecordError::write(&self.out.path, e))?;
         self.transform_due = true;
         Ok(())
     }
 
     /// Writes the summary and the footer and closes the file; returns its size in bytes.
-    pub fn finish(mut self) -> Result<u64, RecordError> {
-        self.writer
-            .finish()
-            .map_err(|e| RecordError::write(&self.path, e))?;
-        let mut durable = self.writer.into_inner();
-        durable
-            .flush()
-            .map_err(|e| RecordError::io(&self.path, e))?;
+    pub fn finish(self) -> Result<u64, RecordError> {
+        let Output {
+            path, mut writer, ..
+        } = self.out;
+        writer.finish().map_err(|e| RecordError::write(&path, e))?;
+        let mut durable = writer.into_inner();
+        durable.flush().map_err(|e| RecordError::io(&path, e))?;
         Ok(durable.position)
     }
 
-    /// Serializes `message` and writes it to `topic`. Log times never decrease: a host clock
-    /// stepped back repeats the last log time. Publish times are the sensor's clock.
-    fn write(
+    /// The `/tf` transform, first in every chunk.
+    fn transform_if_due(
         &mut self,
-        topic: Topic,
         host_time_ns: u64,
         sensor_time_ms: u64,
-        message: &impl Serialize,
     ) -> Result<(), RecordError> {
-        let log_time = host_time_ns.max(self.last_log_time);
-        if self.transform_due && topic != Topic::Transform {
-            self.transform_due = false;
-            let transform = self.transform.clone();
-            self.write(Topic::Transform, log_time, sensor_time_ms, &transform)?;
+        if !self.transform_due {
+            return Ok(());
         }
-        self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, message).map_err(|e| RecordError::Write {
-            path: self.path.clone(),
-            reason: format!("{} message: {e}", topic.name()),
-        })?;
-        let header = MessageHeader {
-            channel_id: self.channels[&topic],
-            sequence: self.sequence,
-            log_time,
-            publish_time: sensor_time_ms.saturating_mul(1_000_000),
-        };
-        self.writer
-            .write_to_known_channel(&header, &self.buffer)
-            .map_err(|e| RecordError::write(&self.path, e))?;
-        self.sequence = self.sequence.wrapping_add(1);
-        self.last_log_time = log_time;
-        self.first_log_time.get_or_insert(log_time);
-        self.messages += 1;
-        Ok(())
+        self.transform_due = false;
+        let data = self.encoder.transform(&self.mounting);
+        self.out
+            .put(Topic::Transform, host_time_ns, sensor_time_ms, data)
     }
 }
