@@ -13,11 +13,11 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-from conftest import REPO
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap.stream_reader import StreamReader
 
+REPO = Path(__file__).resolve().parent.parent
 FOXGLOVE = REPO / "tests" / "fixtures" / "foxglove-schemas"
 PROJECT = REPO / "crates" / "record" / "schemas"
 OFFICIAL = {
