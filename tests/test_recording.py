@@ -7,6 +7,8 @@ import json
 import math
 import resource
 import signal
+import socket
+import struct
 import subprocess
 import time
 from pathlib import Path
@@ -284,3 +286,57 @@ def test_read_mcap_gives_the_recording_as_arrays(walk, tmp_path):
         ltgad.read_mcap(cut, strict=True)
     with pytest.raises(ltgad.RecordingError, match="missing.mcap"):
         ltgad.read_mcap(tmp_path / "missing.mcap")
+
+
+def test_the_live_view_serves_the_recording_channels_to_a_websocket_client(ltgad_bin):
+    from websockets.sync.client import connect
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    child = subprocess.Popen(
+        [ltgad_bin, "run", "--duration", "20", "--foxglove", f"127.0.0.1:{port}"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    checks = validators()
+    got: dict[str, list] = {}
+    try:
+        for line in child.stderr:
+            if line.startswith("live view for Foxglove on"):
+                assert f"ws://127.0.0.1:{port}" in line
+                break
+        url = f"ws://127.0.0.1:{port}"
+        with connect(url, subprotocols=["foxglove.sdk.v1"], open_timeout=10) as ws:
+            channels = {}
+            while len(channels) < len(TOPICS):
+                message = json.loads(ws.recv(timeout=10))
+                if message["op"] == "advertise":
+                    for c in message["channels"]:
+                        channels[c["id"]] = c
+            by_topic = {c["topic"]: c for c in channels.values()}
+            assert {t: by_topic[t]["schemaName"] for t in TOPICS} == TOPICS
+            assert {c["encoding"] for c in channels.values()} == {"json"}
+            subscriptions = [{"id": k, "channelId": c["id"]} for k, c in enumerate(channels.values())]
+            ws.send(json.dumps({"op": "subscribe", "subscriptions": subscriptions}))
+            topic_of = {s["id"]: channels[s["channelId"]]["topic"] for s in subscriptions}
+            deadline = time.monotonic() + 15
+            wanted = ("/scan", "/legs", "/legs/track", "/gait")
+            while time.monotonic() < deadline and not all(len(got.get(t, [])) >= 20 for t in wanted):
+                frame = ws.recv(timeout=10)
+                if isinstance(frame, str):
+                    continue
+                assert frame[0] == 1, "message data"
+                subscription, log_time = struct.unpack_from("<IQ", frame, 1)
+                got.setdefault(topic_of[subscription], []).append((log_time, json.loads(frame[13:])))
+    finally:
+        child.send_signal(signal.SIGINT)
+        child.wait(timeout=20)
+    for topic in ("/scan", "/legs", "/legs/track", "/gait"):
+        assert len(got.get(topic, [])) >= 20, {t: len(v) for t, v in got.items()}
+        for _, payload in got[topic]:
+            errors = list(checks[TOPICS[topic]].iter_errors(payload))
+            assert not errors, f"{topic}: {errors[0].message}"
+    assert len(got["/scan"][0][1]["ranges"]) == 682
+    assert got["/legs/track"][0][0] > 1_700_000_000_000_000_000, "log time is the host's receive time"

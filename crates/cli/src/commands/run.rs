@@ -66,6 +66,10 @@ pub struct Args {
     pub format: Format,
     #[command(flatten)]
     pub record: RecordArgs,
+    /// Live view for Foxglove: a WebSocket server with the recording's channels, on
+    /// 127.0.0.1:8765 unless an address is given (0.0.0.0:PORT for every interface).
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = live::DEFAULT_ADDR)]
+    pub foxglove: Option<String>,
 }
 
 /// Output formats.
@@ -138,6 +142,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let run = recording::run_info(mounting, &[("source", source)]);
     let recorder = args.record.start(run, RecorderOptions::default())?;
+    let mut view = match &args.foxglove {
+        Some(addr) => {
+            let view = live::LiveView::start(addr, mounting)?;
+            let host = addr
+                .rsplit_once(':')
+                .map_or(addr.as_str(), |(host, _)| host);
+            eprintln!("live view for Foxglove on ws://{host}:{}", view.port());
+            Some(view)
+        }
+        None => None,
+    };
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
@@ -212,6 +227,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 if let Some(r) = &recorder {
                     r.scan(scan);
                 }
+                if let Some(v) = view.as_mut() {
+                    v.scan(scan);
+                }
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -225,6 +243,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         summary.scan(frame.latency_us);
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
+                        if let Some(v) = view.as_mut() {
+                            v.prediction(&recording::prediction_of(frame));
+                        }
                         if let Some(r) = &recorder {
                             r.prediction(&recording::prediction_of(frame));
                             if summary.scans % 20 == 1 {
@@ -266,8 +287,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
             }
         }
-        if let (true, Some(r), Some(device)) = (connected, &recorder, reader.device()) {
-            r.sensor(device.parameters(), device.version(), device.info());
+        if let (true, Some(device)) = (connected, reader.device()) {
+            if let Some(r) = &recorder {
+                r.sensor(device.parameters(), device.version(), device.info());
+            }
+            if let Some(v) = view.as_mut() {
+                v.sensor(device.parameters());
+            }
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
