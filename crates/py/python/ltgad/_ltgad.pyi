@@ -1,6 +1,7 @@
 """Type stubs of the native module ltgad._ltgad."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -120,6 +121,7 @@ def scan_to_points(
     yaw: float = 0.0,
     offset: tuple[float, float] = (0.0, 0.0),
 ) -> npt.NDArray[np.float64]: ...
+def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def read_mcap(path: str | PathLike[str], strict: bool = False) -> dict[str, Any]:
     """An MCAP recording as arrays: ``scans`` (``host_time_ns``, ``sensor_time_ms``, ``first_step``,
