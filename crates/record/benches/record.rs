@@ -14,7 +14,15 @@ use record::{Destination, McapSink, Recorder, RecorderOptions, RunInfo, SinkOpti
 use scip::{Model, Version};
 use std::time::{Duration, Instant};
 
-const SECONDS: f64 = 60.0;
+/// Seconds of recording measured; `cargo test --all-targets` runs the bench without `--bench`,
+/// as a quick smoke test of 2 s.
+fn seconds() -> f64 {
+    if std::env::args().any(|a| a == "--bench") {
+        60.0
+    } else {
+        2.0
+    }
+}
 
 fn env(name: &str, default: f64) -> f64 {
     std::env::var(name)
@@ -24,10 +32,16 @@ fn env(name: &str, default: f64) -> f64 {
 }
 
 fn main() {
+    let seconds = seconds();
     let speed = env("LTGAD_BENCH_SPEED", 2.0);
     let noise = env("LTGAD_BENCH_NOISE_MM", 0.0);
     let hz = env("LTGAD_BENCH_HZ", 40.0);
-    let frames = common::walk((hz * SECONDS) as usize, hz, noise, 11);
+    let frames = common::walk((hz * seconds) as usize, hz, noise, 11);
+    let levels: &[u32] = if seconds < 60.0 {
+        &[18]
+    } else {
+        &[3, 9, 18, 19]
+    };
     let valid = frames
         .iter()
         .flat_map(|f| &f.scan.ranges)
@@ -38,14 +52,14 @@ fn main() {
     let temp = tempfile::tempdir().unwrap();
     let run = RunInfo::new("bench", Mounting::default());
     println!(
-        "{} scans of {} beams ({SECONDS} s at {hz} Hz, {:.0} % returns), extra range noise σ = {noise} mm",
+        "{} scans of {} beams ({seconds} s at {hz} Hz, {:.0} % returns), extra range noise σ = {noise} mm",
         frames.len(),
         frames[0].scan.ranges.len(),
         100.0 * valid
     );
-    let per_minute = |bytes: u64| bytes as f64 / 1e6 * 60.0 / SECONDS;
+    let per_minute = |bytes: u64| bytes as f64 / 1e6 * 60.0 / seconds;
 
-    for level in [3, 9, 18, 19] {
+    for &level in levels {
         let path = temp.path().join(format!("level{level}.mcap"));
         let options = SinkOptions {
             compression_level: level,
@@ -71,7 +85,7 @@ fn main() {
         println!(
             "zstd level {level:>2}: {:.3} MB per minute ({bytes} bytes), writer time {:.1} ms per second of recording",
             per_minute(bytes),
-            cpu.as_secs_f64() * 1000.0 / SECONDS
+            cpu.as_secs_f64() * 1000.0 / seconds
         );
     }
 
