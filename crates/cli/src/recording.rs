@@ -1,5 +1,5 @@
-//! What the commands that write recordings share: `--record PATH` and `--split-minutes`, the run's
-//! metadata, and the one conversion from the pipeline's [`infer::Frame`] to the recorded
+//! What the commands that write recordings share: `--record PATH` and `--split-minutes`,
+//! `--foxglove [HOST:PORT]`, the run's metadata, and the one conversion from the pipeline's [`infer::Frame`] to the recorded
 //! [`record::Prediction`] (the same JSON, field for field).
 
 use anyhow::Context;
@@ -51,6 +51,30 @@ impl RecordArgs {
             Recorder::start(destination, run, options).context("cannot start the recording")?;
         eprintln!("recording to {}", recorder.status().path.display());
         Ok(Some(recorder))
+    }
+}
+
+/// `--foxglove [HOST:PORT]`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct LiveArgs {
+    /// Live view for Foxglove: a WebSocket server with the recording's channels, on
+    /// 127.0.0.1:8765 unless an address is given (0.0.0.0:PORT for every interface).
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = live::DEFAULT_ADDR)]
+    pub foxglove: Option<String>,
+}
+
+impl LiveArgs {
+    /// Starts the live view `--foxglove` asks for (none without it).
+    pub fn start(&self, mounting: Mounting) -> anyhow::Result<Option<live::LiveView>> {
+        let Some(addr) = &self.foxglove else {
+            return Ok(None);
+        };
+        let view = live::LiveView::start(addr, mounting)?;
+        let host = addr
+            .rsplit_once(':')
+            .map_or(addr.as_str(), |(host, _)| host);
+        eprintln!("live view for Foxglove on ws://{host}:{}", view.port());
+        Ok(Some(view))
     }
 }
 

@@ -2,10 +2,11 @@
 //! resetting it where the live run did (the recorded discontinuities and reconnects), and prints
 //! or records what it predicts. With the models of the recording it reproduces the recorded
 //! predictions exactly (the JSON, but for `latency_us`, which measures this run); the summary says
-//! how many did. A truncated file is replayed up to where it is readable.
+//! how many did. A truncated file is replayed up to where it is readable. With `--foxglove` the
+//! replay is also served live (at `--speed 1`, as it happened).
 
 use crate::models_args::ModelArgs;
-use crate::recording::{self, RecordArgs};
+use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::status;
 use anyhow::Context;
 use geom::ScanGeometry;
@@ -29,6 +30,8 @@ pub struct Args {
     pub format: crate::commands::run::Format,
     #[command(flatten)]
     pub record: RecordArgs,
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// How fast to replay.
@@ -95,6 +98,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
+    let mut view = args.live.start(mounting)?;
     let mut out = crate::commands::run::Output::new(args.format);
     let window = status::shared();
     let counters = scip::Counters::default();
@@ -118,6 +122,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let parameters = metadata::parse_parameters(&fields)
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
                 geometry = Some(ScanGeometry::from(&parameters));
+                if let Some(v) = view.as_mut() {
+                    v.sensor(&parameters);
+                }
                 if let Some(r) = &recorder {
                     let info = metadata::parse_info(&fields);
                     r.sensor(
@@ -134,6 +141,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 ) {
                     pipeline.reset();
                     replay.resets += 1;
+                }
+                if let Some(v) = view.as_mut() {
+                    v.diagnostics(&d);
                 }
                 if let (Some(r), true) = (&recorder, d.event != DiagnosticEvent::Periodic) {
                     r.event_at(d.event, d.detail, d.host_time_ns);
@@ -170,9 +180,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     host_time_ns: scan.host_time_ns,
                 };
                 replay.scans += 1;
+                if let Some(v) = view.as_mut() {
+                    v.scan(&scan.to_scan());
+                }
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         let prediction = recording::prediction_of(frame);
+                        if let Some(v) = view.as_mut() {
+                            v.prediction(&prediction);
+                        }
                         if let Some(r) = &recorder {
                             r.prediction(&prediction);
                         }

@@ -6,7 +6,7 @@
 //! and starts a new segment.
 
 use crate::models_args::ModelArgs;
-use crate::recording::{self, RecordArgs};
+use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
 use anyhow::Context;
@@ -66,10 +66,8 @@ pub struct Args {
     pub format: Format,
     #[command(flatten)]
     pub record: RecordArgs,
-    /// Live view for Foxglove: a WebSocket server with the recording's channels, on
-    /// 127.0.0.1:8765 unless an address is given (0.0.0.0:PORT for every interface).
-    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = live::DEFAULT_ADDR)]
-    pub foxglove: Option<String>,
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// Output formats.
@@ -142,17 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let run = recording::run_info(mounting, &[("source", source)]);
     let recorder = args.record.start(run, RecorderOptions::default())?;
-    let mut view = match &args.foxglove {
-        Some(addr) => {
-            let view = live::LiveView::start(addr, mounting)?;
-            let host = addr
-                .rsplit_once(':')
-                .map_or(addr.as_str(), |(host, _)| host);
-            eprintln!("live view for Foxglove on ws://{host}:{}", view.port());
-            Some(view)
-        }
-        None => None,
-    };
+    let mut view = args.live.start(mounting)?;
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
