@@ -6,7 +6,7 @@
 //! and starts a new segment.
 
 use crate::models_args::ModelArgs;
-use crate::recording::{self, RecordArgs};
+use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
 use anyhow::Context;
@@ -66,6 +66,8 @@ pub struct Args {
     pub format: Format,
     #[command(flatten)]
     pub record: RecordArgs,
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// Output formats.
@@ -138,6 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let run = recording::run_info(mounting, &[("source", source)]);
     let recorder = args.record.start(run, RecorderOptions::default())?;
+    let mut view = args.live.start(mounting)?;
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
@@ -212,6 +215,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 if let Some(r) = &recorder {
                     r.scan(scan);
                 }
+                if let Some(v) = view.as_mut() {
+                    v.scan(scan);
+                }
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -225,6 +231,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         summary.scan(frame.latency_us);
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
+                        if let Some(v) = view.as_mut() {
+                            v.prediction(&recording::prediction_of(frame));
+                        }
                         if let Some(r) = &recorder {
                             r.prediction(&recording::prediction_of(frame));
                             if summary.scans % 20 == 1 {
@@ -266,8 +275,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
             }
         }
-        if let (true, Some(r), Some(device)) = (connected, &recorder, reader.device()) {
-            r.sensor(device.parameters(), device.version(), device.info());
+        if let (true, Some(device)) = (connected, reader.device()) {
+            if let Some(r) = &recorder {
+                r.sensor(device.parameters(), device.version(), device.info());
+            }
+            if let Some(v) = view.as_mut() {
+                v.sensor(device.parameters());
+            }
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
