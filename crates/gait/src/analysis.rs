@@ -1,0 +1,318 @@
+//! The whole analysis of a walk: events, steps, strides, walking bouts and the summary.
+//!
+//! Step-based numbers (cadence, step time, step length and width) use every included step;
+//! stride-based numbers (stride time, phase percentages, speed) every included stride. A step
+//! or stride is included unless it has an [`Exclusion`].
+
+use crate::phases::{runs, Sample};
+use crate::stats::{symmetry_index, Stat};
+use crate::steps::{events, steps, Event, Exclusion, Foot, Step};
+use crate::strides::{strides, Stride};
+use crate::{Config, GaitError};
+use serde::Serialize;
+
+/// How a walking bout ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoutEnd {
+    /// The user stopped (a step longer than [`Config::stop_s`]).
+    Stop,
+    /// An implausible stride (phases out of order, too short).
+    Implausible,
+    /// The phases are unknown for a while, or the recording has a gap.
+    Gap,
+    /// The walk ends.
+    End,
+}
+
+/// A walking bout: consecutive included strides.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bout {
+    /// Start of its first stride, s.
+    pub start_s: f64,
+    /// End of its last stride, s.
+    pub end_s: f64,
+    /// Number of strides.
+    pub strides: usize,
+    /// What ends it.
+    pub ended_by: BoutEnd,
+}
+
+/// Left/right symmetry indices, % (see [`symmetry_index`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Symmetry {
+    /// Of the mean left and right step times.
+    pub step_time_pct: Option<f64>,
+    /// Of the mean left and right stance percentages.
+    pub stance_pct: Option<f64>,
+    /// Of the mean left and right swing percentages.
+    pub swing_pct: Option<f64>,
+    /// Of the mean left and right step lengths.
+    pub step_length_pct: Option<f64>,
+}
+
+/// The summary of a walk.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Summary {
+    /// Included strides.
+    pub strides: usize,
+    /// Strides left out.
+    pub strides_excluded: usize,
+    /// Included steps.
+    pub steps: usize,
+    /// Steps left out.
+    pub steps_excluded: usize,
+    /// Walking bouts.
+    pub bouts: usize,
+    /// Time in included strides, s.
+    pub walking_time_s: f64,
+    /// `60 / mean step time`, steps/min.
+    pub cadence_steps_per_min: Option<f64>,
+    /// Stride time, s.
+    pub stride_time_s: Option<Stat>,
+    /// Step time, both feet, s.
+    pub step_time_s: Option<Stat>,
+    /// Left step time, s.
+    pub step_time_left_s: Option<Stat>,
+    /// Right step time, s.
+    pub step_time_right_s: Option<Stat>,
+    /// Double support, % of the stride.
+    pub double_support_pct: Option<Stat>,
+    /// Left stance, %.
+    pub stance_left_pct: Option<Stat>,
+    /// Right stance, %.
+    pub stance_right_pct: Option<Stat>,
+    /// Left swing, %.
+    pub swing_left_pct: Option<Stat>,
+    /// Right swing, %.
+    pub swing_right_pct: Option<Stat>,
+    /// Step length, both feet, m (shin separation: biased, see [`Step::step_length_m`]).
+    pub step_length_m: Option<Stat>,
+    /// Left step length, m.
+    pub step_length_left_m: Option<Stat>,
+    /// Right step length, m.
+    pub step_length_right_m: Option<Stat>,
+    /// Step width, m.
+    pub step_width_m: Option<Stat>,
+    /// Walking speed, m/s (from shin step lengths, so biased like them).
+    pub speed_m_per_s: Option<Stat>,
+    /// Left/right symmetry.
+    pub symmetry: Symmetry,
+}
+
+/// Everything the analysis finds in one walk.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Analysis {
+    /// The summary.
+    pub summary: Summary,
+    /// Gait events in time order.
+    pub events: Vec<Event>,
+    /// Steps in time order.
+    pub steps: Vec<Step>,
+    /// Strides in time order.
+    pub strides: Vec<Stride>,
+    /// Walking bouts.
+    pub bouts: Vec<Bout>,
+}
+
+/// Analyses the walk in `samples`.
+pub fn analyse(samples: &[Sample], config: &Config) -> Result<Analysis, GaitError> {
+    let runs = runs(samples, config)?;
+    let events = events(&runs);
+    let steps = steps(&runs, &events, samples, config);
+    let mut strides = strides(&runs, &events, &steps, config);
+    let bouts = bouts(&mut strides);
+    let summary = summarise(&steps, &strides, bouts.len());
+    Ok(Analysis {
+        summary,
+        events,
+        steps,
+        strides,
+        bouts,
+    })
+}
+
+/// Groups contiguous included strides into bouts and numbers them in `strides`.
+fn bouts(strides: &mut [Stride]) -> Vec<Bout> {
+    let mut out: Vec<Bout> = Vec::new();
+    let mut open = false;
+    let mut last_end = f64::NAN;
+    for s in strides.iter_mut() {
+        match s.exclusion {
+            Some(e) => {
+                if open {
+                    out.last_mut().expect("an open bout").ended_by = match e {
+                        Exclusion::Stop => BoutEnd::Stop,
+                        _ => BoutEnd::Implausible,
+                    };
+                    open = false;
+                }
+            }
+            None => {
+                if open && s.start_s != last_end {
+                    out.last_mut().expect("an open bout").ended_by = BoutEnd::Gap;
+                    open = false;
+                }
+                if open {
+                    let b = out.last_mut().expect("an open bout");
+                    b.end_s = s.end_s;
+                    b.strides += 1;
+                } else {
+                    out.push(Bout {
+                        start_s: s.start_s,
+                        end_s: s.end_s,
+                        strides: 1,
+                        ended_by: BoutEnd::End,
+                    });
+                    open = true;
+                }
+                s.bout = Some(out.len() - 1);
+                last_end = s.end_s;
+            }
+        }
+    }
+    out
+}
+
+/// The summary of the included steps and strides.
+fn summarise(steps: &[Step], strides: &[Stride], bouts: usize) -> Summary {
+    let st: Vec<&Step> = steps.iter().filter(|s| s.exclusion.is_none()).collect();
+    let sr: Vec<&Stride> = strides.iter().filter(|s| s.exclusion.is_none()).collect();
+    let of_steps = |foot: Option<Foot>, f: fn(&Step) -> Option<f64>| {
+        Stat::of(
+            st.iter()
+                .filter(|s| foot.is_none_or(|ft| s.foot == ft))
+                .filter_map(|s| f(s)),
+        )
+    };
+    let of_strides = |f: fn(&Stride) -> Option<f64>| Stat::of(sr.iter().filter_map(|s| f(s)));
+    let step_time_s = of_steps(None, |s| Some(s.step_time_s));
+    let step_time_left_s = of_steps(Some(Foot::Left), |s| Some(s.step_time_s));
+    let step_time_right_s = of_steps(Some(Foot::Right), |s| Some(s.step_time_s));
+    let step_length_left_m = of_steps(Some(Foot::Left), |s| s.step_length_m);
+    let step_length_right_m = of_steps(Some(Foot::Right), |s| s.step_length_m);
+    let stance_left_pct = of_strides(|s| Some(s.stance_left_pct));
+    let stance_right_pct = of_strides(|s| Some(s.stance_right_pct));
+    let swing_left_pct = of_strides(|s| Some(s.swing_left_pct));
+    let swing_right_pct = of_strides(|s| Some(s.swing_right_pct));
+    let mean = |s: Option<Stat>| s.map(|s| s.mean);
+    Summary {
+        strides: sr.len(),
+        strides_excluded: strides.len() - sr.len(),
+        steps: st.len(),
+        steps_excluded: steps.len() - st.len(),
+        walking_time_s: sr.iter().map(|s| s.stride_time_s).sum(),
+        cadence_steps_per_min: step_time_s.map(|s| 60.0 / s.mean),
+        stride_time_s: of_strides(|s| Some(s.stride_time_s)),
+        step_time_s,
+        step_time_left_s,
+        step_time_right_s,
+        double_support_pct: of_strides(|s| Some(s.double_support_pct)),
+        stance_left_pct,
+        stance_right_pct,
+        swing_left_pct,
+        swing_right_pct,
+        step_length_m: of_steps(None, |s| s.step_length_m),
+        step_length_left_m,
+        step_length_right_m,
+        step_width_m: of_steps(None, |s| s.step_width_m),
+        speed_m_per_s: of_strides(|s| s.speed_m_per_s),
+        symmetry: Symmetry {
+            step_time_pct: symmetry_index(mean(step_time_left_s), mean(step_time_right_s)),
+            stance_pct: symmetry_index(mean(stance_left_pct), mean(stance_right_pct)),
+            swing_pct: symmetry_index(mean(swing_left_pct), mean(swing_right_pct)),
+            step_length_pct: symmetry_index(mean(step_length_left_m), mean(step_length_right_m)),
+        },
+        bouts,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::phases::tests::samples;
+    use crate::strides::tests::TWO_STRIDES;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-9
+    }
+
+    #[test]
+    fn summary_of_two_strides_by_hand() {
+        let a = analyse(&samples(&TWO_STRIDES), &Config::default()).unwrap();
+        let s = a.summary;
+        assert_eq!((s.strides, s.steps, s.bouts), (2, 4, 1));
+        // Steps: right 0.6, left 0.6, right 0.5, left 0.4 → mean 0.525 s.
+        assert!(close(s.cadence_steps_per_min.unwrap(), 60.0 / 0.525));
+        let stride = s.stride_time_s.unwrap();
+        assert!(close(stride.mean, 1.05));
+        // sd of 1.2 and 0.9 = 0.3/√2.
+        assert!(close(stride.sd.unwrap(), 0.3 / 2f64.sqrt()));
+        assert!(close(
+            stride.cv_pct.unwrap(),
+            100.0 * 0.3 / 2f64.sqrt() / 1.05
+        ));
+        assert!(close(s.step_time_left_s.unwrap().mean, 0.5));
+        assert!(close(s.step_time_right_s.unwrap().mean, 0.55));
+        assert!(close(
+            s.symmetry.step_time_pct.unwrap(),
+            200.0 * 0.05 / 1.05
+        ));
+        assert!(close(s.double_support_pct.unwrap().mean, 100.0 / 3.0));
+        assert!(close(s.walking_time_s, 2.1));
+        assert_eq!(s.step_length_m, None);
+        assert_eq!(a.bouts[0].ended_by, BoutEnd::End);
+        assert!(close(a.bouts[0].start_s, 0.1) && close(a.bouts[0].end_s, 2.2));
+    }
+
+    #[test]
+    fn a_stop_ends_a_bout_and_its_stride_is_excluded() {
+        // Stride, then 2.5 s standing in LDS, then two strides.
+        let mut codes = TWO_STRIDES[..14].to_vec();
+        codes.extend([1; 24]);
+        codes.extend(&TWO_STRIDES[14..]);
+        codes.extend(&TWO_STRIDES[1..]);
+        let a = analyse(&samples(&codes), &Config::default()).unwrap();
+        let ex: Vec<_> = a.strides.iter().map(|s| s.exclusion).collect();
+        assert_eq!(
+            ex,
+            vec![None, Some(Exclusion::Stop), None, None],
+            "{:?}",
+            a.strides
+        );
+        assert_eq!(a.bouts.len(), 2);
+        assert_eq!(a.bouts[0].ended_by, BoutEnd::Stop);
+        assert_eq!(a.bouts[1].strides, 2);
+        let bouts: Vec<_> = a.strides.iter().map(|s| s.bout).collect();
+        assert_eq!(bouts, vec![Some(0), None, Some(1), Some(1)]);
+        assert_eq!((a.summary.strides, a.summary.strides_excluded), (3, 1));
+    }
+
+    #[test]
+    fn step_lengths_speed_and_their_symmetry() {
+        let mut s = samples(&TWO_STRIDES);
+        for x in s.iter_mut() {
+            // Left in front by 0.30 m in LDS, right in front by 0.20 m in RDS, 0.16 m apart.
+            x.legs = match x.state.map(|g| g.code()) {
+                Some(1) => [-0.08, 0.80, 0.08, 0.50],
+                Some(3) => [-0.08, 0.50, 0.08, 0.70],
+                _ => [f64::NAN; 4],
+            };
+        }
+        let a = analyse(&s, &Config::default()).unwrap();
+        let m = a.summary;
+        assert!(close(m.step_length_left_m.unwrap().mean, 0.30));
+        assert!(close(m.step_length_right_m.unwrap().mean, 0.20));
+        assert!(close(
+            m.symmetry.step_length_pct.unwrap(),
+            200.0 * 0.1 / 0.5
+        ));
+        assert!(close(m.step_width_m.unwrap().mean, 0.16));
+        // Stride 1: 0.5 m in 1.2 s; stride 2: 0.5 m in 0.9 s.
+        assert!(close(a.strides[0].speed_m_per_s.unwrap(), 0.5 / 1.2));
+        assert!(close(
+            m.speed_m_per_s.unwrap().mean,
+            (0.5 / 1.2 + 0.5 / 0.9) / 2.0
+        ));
+    }
+}
