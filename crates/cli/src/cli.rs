@@ -1,6 +1,8 @@
 //! The command-line grammar (clap derive). Each command's options live with its module.
 
-use crate::commands::{bench, dataset_generate, dataset_info, eval, run, sensor, sim_sensor};
+use crate::commands::{
+    bench, dataset_generate, dataset_info, eval, report, run, sensor, sim_sensor,
+};
 use clap::{Parser, Subcommand};
 
 /// Leg tracking and gait analysis for robotic walkers from a 2D LiDAR.
@@ -22,6 +24,8 @@ pub enum Command {
     Bench(bench::Args),
     /// Tracking and gait accuracy of the models on LTGAD recordings.
     Eval(eval::Args),
+    /// Gait parameters of recorded walks: an HTML report for a physiotherapist and/or JSON.
+    Report(report::Args),
     /// Simulators: a Hokuyo sensor speaking SCIP 2.0.
     #[command(subcommand)]
     Sim(SimCommand),

@@ -88,6 +88,18 @@ impl Recording {
         self.gait.as_ref().and_then(|g| GaitState::from_code(g[i]))
     }
 
+    /// Per frame, the gait code if the frame lies inside a gait segment (gait_valid.txt), else 0:
+    /// the labels an evaluation may use.
+    pub fn usable_gait_codes(&self) -> Vec<u8> {
+        let mut codes = vec![0u8; self.frames()];
+        if let Some(gait) = &self.gait {
+            for s in &self.gait_segments {
+                codes[s.start..=s.end].copy_from_slice(&gait[s.start..=s.end]);
+            }
+        }
+        codes
+    }
+
     /// Appends a frame: its points (no-points, see [`geom::is_no_point`], are dropped, as padding is
     /// when reading) and its centres. Gait codes, if any, go into [`Recording::gait`] separately.
     pub fn push_frame(&mut self, points: impl IntoIterator<Item = [f32; 2]>, centers: [f32; 4]) {

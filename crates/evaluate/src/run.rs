@@ -7,7 +7,7 @@
 use crate::metrics::{
     gait_summary, leg_errors, swapped, tracking_summary, GaitSummary, TrackingSummary,
 };
-use dataset::{read_recording, Recording};
+use dataset::read_recording;
 use geom::Raster;
 use infer::{Models, RuntimeOptions};
 use serde::Serialize;
@@ -66,17 +66,6 @@ impl Tally {
     }
 }
 
-/// Per frame, the gait code if it lies inside a gait segment, else 0.
-fn gait_codes(rec: &Recording) -> Vec<u8> {
-    let mut codes = vec![0u8; rec.frames()];
-    if let Some(gait) = &rec.gait {
-        for s in &rec.gait_segments {
-            codes[s.start..=s.end].copy_from_slice(&gait[s.start..=s.end]);
-        }
-    }
-    codes
-}
-
 /// Index of the largest value (the first on ties).
 fn argmax(v: &[f32; 4]) -> usize {
     let mut best = 0;
@@ -119,7 +108,10 @@ pub fn evaluate(
     let tracks = infer::track_segments(models_dir, raster, options, &segments, threads)?;
     let mut models = Models::load_for(models_dir, raster, options)?;
     let mut tallies: Vec<Tally> = recordings.iter().map(|_| Tally::default()).collect();
-    let codes: Vec<Vec<u8>> = recordings.iter().map(|(_, rec)| gait_codes(rec)).collect();
+    let codes: Vec<Vec<u8>> = recordings
+        .iter()
+        .map(|(_, rec)| rec.usable_gait_codes())
+        .collect();
     for ((r, seg), track) in owners.iter().zip(&tracks) {
         let rec = &recordings[*r].1;
         let tally = &mut tallies[*r];

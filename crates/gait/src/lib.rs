@@ -48,7 +48,7 @@ pub use analysis::{analyse, Analysis, Bout, BoutEnd, Summary, Symmetry};
 pub use config::Config;
 pub use error::GaitError;
 pub use phases::{runs, Run, Sample};
-pub use smooth::{smooth, viterbi, ChainConfig, ChainSmoother};
+pub use smooth::{smooth, unweight, viterbi, ChainConfig, ChainSmoother};
 pub use stats::{symmetry_index, Stat};
 pub use steps::{events, steps, Event, Exclusion, Foot, Step};
 pub use strides::{strides, Stride};

@@ -189,6 +189,20 @@ fn argmax(v: &[f64; 4]) -> usize {
     (1..4).fold(0, |b, i| if v[i] > v[b] { i } else { b })
 }
 
+/// Undoes the class weighting of training on a frame's probabilities: a network trained with
+/// class weights `w` (inversely proportional to class frequency) favours the rare classes — here
+/// the double supports — by `w`; dividing by `w` and renormalising gives back probabilities with
+/// the training's class frequencies as prior.
+pub fn unweight(p: [f32; 4], class_weights: &[f32; 4]) -> [f32; 4] {
+    let q: [f32; 4] = std::array::from_fn(|i| p[i] / class_weights[i]);
+    let sum: f32 = q.iter().sum();
+    if sum > 0.0 && sum.is_finite() {
+        q.map(|v| v / sum)
+    } else {
+        p
+    }
+}
+
 /// The chain decoded with a lag of `lag` frames: the phases a live decoder would have committed,
 /// frame by frame (`usize::MAX`: the offline Viterbi path).
 pub fn smooth(
@@ -305,6 +319,16 @@ mod tests {
                 c.windows(2).all(|w| w[1] == w[0] || w[1] == w[0] % 4 + 1),
                 "lag {lag}: {c:?}"
             );
+        }
+    }
+
+    #[test]
+    fn unweighting_restores_the_class_prior() {
+        // Weights 2 for the double supports, 1 for single supports: DS halves, then renormalise.
+        let q = unweight([0.4, 0.2, 0.2, 0.2], &[2.0, 1.0, 2.0, 1.0]);
+        let want = [0.2 / 0.7, 0.2 / 0.7, 0.1 / 0.7, 0.2 / 0.7];
+        for (a, b) in q.iter().zip(want) {
+            assert!((a - b).abs() < 1e-6, "{q:?}");
         }
     }
 

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod dataset_generate;
 pub mod dataset_info;
 pub mod eval;
+pub mod report;
 pub mod run;
 pub mod sensor;
 pub mod sim_sensor;
@@ -16,6 +17,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Report(args) => report::run(args),
         Command::Sim(SimCommand::Sensor(args)) => sim_sensor::run(args),
         Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
         Command::Sensor(SensorCommand::Scan(args)) => sensor::scan(args),

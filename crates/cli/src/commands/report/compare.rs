@@ -1,0 +1,136 @@
+//! Parameters from predicted phases against parameters from the recording's annotated phases,
+//! over the same frames: the tracked frames that carry a usable gait label. Both analyses break
+//! at the same unlabelled frames and segment changes, so they see the same stretches of walking.
+
+use super::walk::{samples, Decoder, Phases, Settings, Tracked};
+use anyhow::{Context, Result};
+use dataset::Recording;
+use gait::{Sample, Summary};
+use geom::GaitState;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Predicted minus annotated.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Errors {
+    /// Cadence, steps/min.
+    pub cadence_steps_per_min: Option<f64>,
+    /// Mean double support, percentage points.
+    pub double_support_pct: Option<f64>,
+    /// Mean stride time, s.
+    pub stride_time_s: Option<f64>,
+}
+
+/// One decoder against the annotations.
+#[derive(Debug, Clone, Serialize)]
+pub struct Decoded {
+    /// Labelled frames whose decoded phase is the label, %.
+    pub phase_accuracy_pct: f64,
+    /// The parameters from the decoded phases.
+    pub summary: Summary,
+    /// Their errors.
+    pub error: Errors,
+}
+
+/// A walk against its annotations.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// Frames compared (tracked and labelled).
+    pub frames: usize,
+    /// The parameters from the annotated phases (and annotated leg centres).
+    pub annotated: Summary,
+    /// Per decoder (`raw`, `online`, `offline`).
+    pub decoders: BTreeMap<String, Decoded>,
+}
+
+/// Compares every decoder (each smoother, with and without the class weights undone) on `rec`'s
+/// labelled frames. `probabilities` are per tracking segment.
+pub fn compare(
+    rec: &Recording,
+    frames: &[Tracked],
+    probabilities: &[Vec<[f32; 4]>],
+    settings: &Settings,
+) -> Result<Comparison> {
+    let labels = rec.usable_gait_codes();
+    let annotated: Vec<Sample> = frames
+        .iter()
+        .map(|f| {
+            let c = rec.centers[f.frame].map(f64::from);
+            let legs = if c == [0.0; 4] { [f64::NAN; 4] } else { c };
+            Sample {
+                legs,
+                ..Sample::phase_only(f.time_s, GaitState::from_code(labels[f.frame]), f.segment)
+            }
+        })
+        .collect();
+    let truth = gait::analyse(&annotated, &settings.config)
+        .with_context(|| format!("analysing the annotations of {}", rec.name))?
+        .summary;
+    let mut decoders = BTreeMap::new();
+    let mut weightings = vec![(None, "")];
+    if settings.class_weights.is_some() {
+        weightings.push((settings.class_weights, "+unweighted"));
+    }
+    for (weights, suffix) in weightings {
+        for phases in Phases::ALL {
+            let decoder = settings.decoder.with(phases, weights);
+            let name = serde_json::to_value(phases)?
+                .as_str()
+                .map_or_else(String::new, |s| format!("{s}{suffix}"));
+            let result = decoded(&labels, frames, probabilities, settings, decoder, &truth)
+                .with_context(|| format!("analysing {}", rec.name))?;
+            decoders.insert(name, result);
+        }
+    }
+    Ok(Comparison {
+        frames: frames.iter().filter(|f| labels[f.frame] > 0).count(),
+        annotated: truth,
+        decoders,
+    })
+}
+
+/// One decoder's phases and parameters on the labelled frames.
+fn decoded(
+    labels: &[u8],
+    frames: &[Tracked],
+    probabilities: &[Vec<[f32; 4]>],
+    settings: &Settings,
+    decoder: Decoder,
+    truth: &Summary,
+) -> Result<Decoded> {
+    let mut tracked = frames.to_vec();
+    let mut decoded = Vec::with_capacity(frames.len());
+    for p in probabilities {
+        decoded.extend(decoder.decode(p)?);
+    }
+    for (f, phase) in tracked.iter_mut().zip(decoded) {
+        f.phase = phase;
+    }
+    let mut predicted = samples(&tracked);
+    let (mut correct, mut compared) = (0, 0);
+    for (s, f) in predicted.iter_mut().zip(&tracked) {
+        match GaitState::from_code(labels[f.frame]) {
+            Some(l) => {
+                correct += usize::from(l == f.phase);
+                compared += 1;
+            }
+            None => s.state = None,
+        }
+    }
+    let summary = gait::analyse(&predicted, &settings.config)?.summary;
+    let diff = |a: Option<f64>, b: Option<f64>| a.zip(b).map(|(a, b)| a - b);
+    let mean = |s: Option<gait::Stat>| s.map(|s| s.mean);
+    let error = Errors {
+        cadence_steps_per_min: diff(summary.cadence_steps_per_min, truth.cadence_steps_per_min),
+        double_support_pct: diff(
+            mean(summary.double_support_pct),
+            mean(truth.double_support_pct),
+        ),
+        stride_time_s: diff(mean(summary.stride_time_s), mean(truth.stride_time_s)),
+    };
+    Ok(Decoded {
+        phase_accuracy_pct: 100.0 * correct as f64 / compared.max(1) as f64,
+        summary,
+        error,
+    })
+}
