@@ -6,6 +6,7 @@
 mod compare;
 mod html;
 mod svg;
+mod tables;
 mod walk;
 
 use crate::models_args::ModelArgs;

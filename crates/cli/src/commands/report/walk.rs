@@ -49,7 +49,10 @@ impl Decoder {
         let unweighted: Vec<[f32; 4]>;
         let probabilities = match &self.class_weights {
             Some(w) => {
-                unweighted = probabilities.iter().map(|p| gait::unweight(*p, w)).collect();
+                unweighted = probabilities
+                    .iter()
+                    .map(|p| gait::unweight(*p, w))
+                    .collect();
                 &unweighted
             }
             None => probabilities,
@@ -297,9 +300,6 @@ fn quality(rec: &Recording, frames: &[Tracked], period_s: f64) -> Quality {
             .iter()
             .filter(|f| f.probabilities.iter().all(|&p| p < LOW_CONFIDENCE))
             .count()),
-        smoothed_pct: pct(frames
-            .iter()
-            .filter(|f| f.top != f.phase)
-            .count()),
+        smoothed_pct: pct(frames.iter().filter(|f| f.top != f.phase).count()),
     }
 }
