@@ -37,6 +37,12 @@ pub struct Args {
     /// thesis used 0.06 (with 8-10 cm radii).
     #[arg(long, default_value_t = walker::Options::default().centre_offset)]
     pub centre_offset: f64,
+    /// Mean cadence, steps/min. Without it each walk draws one from [70, 110].
+    #[arg(long, value_name = "SPM")]
+    pub cadence: Option<f64>,
+    /// Relative spread of the cadence's slow wander within the walk (0: a steady cadence).
+    #[arg(long, default_value_t = walker::GaitOptions::default().cadence_variation)]
+    pub cadence_variation: f64,
     /// Swing-time asymmetry: the right leg's forward half-cycle lasts (1 + A)/2 of the cycle.
     /// Without it each walk draws A from [-0.05, 0.05].
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
@@ -82,6 +88,10 @@ impl Args {
             ..base
         };
         o.gait.stance_fraction = self.stance;
+        o.gait.cadence_variation = self.cadence_variation;
+        if let Some(c) = self.cadence {
+            o.gait.cadence_spm = Span::fixed(c);
+        }
         o.heading.occlusions = self.occlusions;
         if let Some(a) = self.asymmetry {
             o.gait.asymmetry = Span::fixed(a);

@@ -58,7 +58,8 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 fn tick_label(v: f64) -> String {
-    let s = format!("{v:.2}");
+    // Adding 0.0 turns −0 into 0.
+    let s = format!("{:.2}", v + 0.0);
     s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
@@ -275,6 +276,7 @@ mod tests {
         let t = ticks(0.93, 1.31);
         assert!(t.iter().all(|v| (0.93..=1.31).contains(v)), "{t:?}");
         assert_eq!(tick_label(1.10), "1.1");
+        assert_eq!(tick_label(-0.0), "0");
         assert_eq!(range([3.0, 3.0].into_iter()), (2.5, 3.5));
     }
 

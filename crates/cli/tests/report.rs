@@ -1,0 +1,243 @@
+//! `ltgad report` end to end on a simulated walk whose gait is known from the simulator's
+//! options: 96 steps/min without wander, 65 % stance (so 2 · 15 = 30 % double support), a
+//! right forward half-cycle of 55 % (so left and right step times 0.45 and 0.55 of a stride:
+//! a step-time symmetry index of 2 · 0.1 / 1 = 20 %). The UBG-04LX-F01 scans every 28 ms.
+//!
+//! The HTML test renders the page in headless Chromium (Debian's `chromium`); without it the
+//! test says so and passes, unless `LTGAD_REQUIRE_CHROMIUM=1`.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+fn ltgad(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ltgad"))
+        .args(args)
+        .output()
+        .expect("run ltgad")
+}
+
+/// Writes the simulated walk (60 s) into `dir`.
+fn simulate(dir: &Path) {
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--frames",
+        "2150",
+        "--seed",
+        "3",
+        "--cadence",
+        "96",
+        "--cadence-variation",
+        "0",
+        "--stance",
+        "0.65",
+        "--asymmetry",
+        "0.1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn report(args: &[&str]) -> (Value, String) {
+    let mut all = vec!["report", "--json", "--period-ms", "28"];
+    all.extend(args);
+    let out = ltgad(&all);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{stderr}");
+    (
+        serde_json::from_slice(&out.stdout).expect("JSON on stdout"),
+        stderr,
+    )
+}
+
+fn num(v: &Value, path: &str) -> f64 {
+    let mut at = v;
+    for key in path.split('.') {
+        at = &at[key];
+    }
+    at.as_f64()
+        .unwrap_or_else(|| panic!("{path} is not a number: {at}"))
+}
+
+#[test]
+fn report_json_recovers_the_simulated_gait() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("walk");
+    simulate(&dir);
+    let html = tmp.path().join("report.html");
+    let (doc, stderr) = report(&[
+        "--data",
+        dir.to_str().unwrap(),
+        "--out",
+        html.to_str().unwrap(),
+    ]);
+    assert!(stderr.contains("wrote"), "{stderr}");
+    let walk = &doc["walks"][0];
+    assert_eq!(walk["name"], "walk");
+
+    // From the simulator's own labels: the analysis itself, against the options.
+    let truth = &walk["vs_annotations"]["annotated"];
+    let cadence = num(truth, "cadence_steps_per_min");
+    assert!((cadence - 96.0).abs() < 0.5, "labelled cadence {cadence}");
+    let ds = num(truth, "double_support_pct.mean");
+    assert!((ds - 30.0).abs() < 0.5, "labelled double support {ds}");
+    let si = num(truth, "symmetry.step_time_pct");
+    assert!((si - 20.0).abs() < 1.5, "labelled step-time SI {si}");
+    let stride = num(truth, "stride_time_s.mean");
+    assert!(
+        (stride - 1.25).abs() < 0.01,
+        "labelled stride time {stride}"
+    );
+
+    // From the models' phases: the targets against the options.
+    let s = &walk["summary"];
+    let cadence = num(s, "cadence_steps_per_min");
+    assert!((cadence - 96.0).abs() <= 2.0, "cadence {cadence}");
+    let ds = num(s, "double_support_pct.mean");
+    assert!((ds - 30.0).abs() <= 3.0, "double support {ds}");
+    let stride = num(s, "stride_time_s.mean");
+    assert!((stride - 1.25).abs() <= 0.04, "stride time {stride}");
+    assert!(num(s, "step_length_m.mean") > 0.0, "{s}");
+    assert!(num(s, "strides") >= 40.0, "{s}");
+    assert_eq!(num(s, "bouts"), 1.0, "one uninterrupted walk: {s}");
+
+    let strides = walk["strides"].as_array().unwrap();
+    assert!(strides.len() >= 40);
+    for st in strides.iter().filter(|s| s["exclusion"].is_null()) {
+        let t = num(st, "stride_time_s");
+        assert!((1.1..1.4).contains(&t), "{st}");
+        assert!((num(st, "cadence_steps_per_min") - 120.0 / t).abs() < 1e-9);
+    }
+    assert_eq!(doc["decoder"]["phases"], "offline");
+    let html = std::fs::read_to_string(&html).unwrap();
+    assert!(
+        html.contains(&format!("{cadence:.1}")),
+        "summary cadence in the page"
+    );
+    for fetch in ["<script", "<link", "<img", "src=", "url(", "@import"] {
+        assert!(!html.contains(fetch), "self-contained: no {fetch}");
+    }
+}
+
+#[test]
+fn report_explains_bad_use() {
+    let out = ltgad(&["report", "--data", "/nonexistent/ltgad"]);
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("--out") && e.contains("--json"), "{e}");
+
+    let out = ltgad(&["report", "--json", "--data", "/nonexistent/ltgad"]);
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("/nonexistent/ltgad"), "{e}");
+
+    let out = ltgad(&["report", "--json", "--period-ms", "0", "--data", "."]);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && e.contains("--period-ms"), "{e}");
+}
+
+/// Headless Chromium, or `None` (and a message) when it is not installed and not required.
+fn chromium() -> Option<&'static str> {
+    let found = ["chromium", "chromium-browser"].into_iter().find(|c| {
+        Command::new(c)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    if found.is_none() {
+        assert!(
+            std::env::var("LTGAD_REQUIRE_CHROMIUM").as_deref() != Ok("1"),
+            "LTGAD_REQUIRE_CHROMIUM=1 but no chromium on PATH (apt-get install -y chromium)"
+        );
+        eprintln!("SKIPPED: no chromium on PATH (apt-get install -y chromium to run this test)");
+    }
+    found
+}
+
+fn headless(browser: &str, profile: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--no-first-run",
+            &format!("--user-data-dir={}", profile.display()),
+        ])
+        .args(args)
+        .output()
+        .expect("run chromium")
+}
+
+#[test]
+fn report_html_renders_in_headless_chromium() {
+    let Some(browser) = chromium() else { return };
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("walk");
+    simulate(&dir);
+    let page = tmp.path().join("report.html");
+    let (doc, _) = report(&[
+        "--data",
+        dir.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    let url = format!("file://{}", page.display());
+    let dom = headless(browser, &tmp.path().join("p1"), &["--dump-dom", &url]);
+    assert!(
+        dom.status.success(),
+        "{}",
+        String::from_utf8_lossy(&dom.stderr)
+    );
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    let s = &doc["walks"][0]["summary"];
+    for text in [
+        "<h1>Gait report</h1>".to_owned(),
+        format!("{:.1}", num(s, "cadence_steps_per_min")),
+        format!("{:.3} ± ", num(s, "stride_time_s.mean")),
+        format!("{:.1} ± ", num(s, "double_support_pct.mean")),
+        "Against the recording's gait annotations".to_owned(),
+        "Gait phases".to_owned(),
+    ] {
+        assert!(dom.contains(&text), "rendered page lacks {text:?}");
+    }
+    // Summary + quality + annotations + strides tables; trajectory, timeline, variability,
+    // symmetry plots; one stride row per stride.
+    assert!(dom.matches("<table").count() >= 4);
+    assert!(dom.matches("<svg").count() >= 6);
+    let strides = doc["walks"][0]["strides"].as_array().unwrap().len();
+    assert!(dom.matches("<tr>").count() > strides + 10);
+
+    let png = tmp.path().join("report.png");
+    let shot = headless(
+        browser,
+        &tmp.path().join("p2"),
+        &[
+            &format!("--screenshot={}", png.display()),
+            "--window-size=1280,2000",
+            &url,
+        ],
+    );
+    assert!(
+        shot.status.success(),
+        "{}",
+        String::from_utf8_lossy(&shot.stderr)
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!((width, height), (1280, 2000));
+    // A blank 1280 × 2000 page compresses to a few kB; tables and plots do not.
+    assert!(
+        bytes.len() > 60_000,
+        "screenshot of {} bytes looks empty",
+        bytes.len()
+    );
+}
