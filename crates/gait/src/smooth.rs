@@ -103,7 +103,7 @@ impl ChainSmoother {
     /// Adds one frame's probabilities (LDS, LS/RW, RDS, RS/LW); returns the committed phase of
     /// frame `newest − lag` (frames counted from 0 since the last reset), if any.
     pub fn push(&mut self, p: [f32; 4]) -> Result<Option<(usize, GaitState)>, GaitError> {
-        if p.iter().any(|v| !(*v >= 0.0)) || p.iter().sum::<f32>() <= 0.0 {
+        if p.iter().any(|v| v.is_nan() || *v < 0.0) || p.iter().sum::<f32>() <= 0.0 {
             return Err(GaitError::BadProbabilities {
                 index: self.frames,
                 probabilities: p,

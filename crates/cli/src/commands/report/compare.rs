@@ -39,9 +39,13 @@ pub struct Comparison {
     pub frames: usize,
     /// The parameters from the annotated phases (and annotated leg centres).
     pub annotated: Summary,
-    /// Per decoder (`raw`, `online`, `offline`).
+    /// Per decoder: `raw`, `online` (the report's lag), `offline`, each also `+unweighted` (the
+    /// training class weights undone); `online@N`: lag N frames with the report's weighting.
     pub decoders: BTreeMap<String, Decoded>,
 }
+
+/// Lags (frames) of the online smoother compared besides the report's own.
+const SHORT_LAGS: [usize; 3] = [0, 2, 4];
 
 /// Compares every decoder (each smoother, with and without the class weights undone) on `rec`'s
 /// labelled frames. `probabilities` are per tracking segment.
@@ -81,6 +85,21 @@ pub fn compare(
                 .with_context(|| format!("analysing {}", rec.name))?;
             decoders.insert(name, result);
         }
+    }
+    // The online smoother at shorter lags, with the report's weighting: what live use costs.
+    for lag in SHORT_LAGS
+        .iter()
+        .filter(|&&l| l < settings.decoder.lag_frames)
+    {
+        let decoder = Decoder {
+            lag_frames: *lag,
+            ..settings
+                .decoder
+                .with(Phases::Online, settings.decoder.class_weights)
+        };
+        let result = decoded(&labels, frames, probabilities, settings, decoder, &truth)
+            .with_context(|| format!("analysing {}", rec.name))?;
+        decoders.insert(format!("online@{lag}"), result);
     }
     Ok(Comparison {
         frames: frames.iter().filter(|f| labels[f.frame] > 0).count(),

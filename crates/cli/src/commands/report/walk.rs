@@ -58,7 +58,7 @@ impl Decoder {
             None => probabilities,
         };
         Ok(match self.phases {
-            Phases::Raw => probabilities.iter().map(|p| argmax(p)).collect(),
+            Phases::Raw => probabilities.iter().map(argmax).collect(),
             Phases::Online => gait::smooth(probabilities, &self.chain, self.lag_frames)?,
             Phases::Offline => gait::viterbi(probabilities, &self.chain)?,
         })
