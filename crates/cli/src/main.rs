@@ -3,6 +3,7 @@
 
 mod cli;
 mod commands;
+mod live_gait;
 mod logger;
 mod models_args;
 mod scene;

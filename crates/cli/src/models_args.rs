@@ -35,3 +35,27 @@ impl ModelArgs {
             .with_context(|| format!("loading the models of {}", dir.display()))
     }
 }
+
+/// The gait network's training class weights recorded in the model spec of `dir`
+/// (`training.summary.gait.class_weights`), if it has them: decoders undo them (see
+/// [`gait::unweight`]).
+pub fn class_weights(dir: &std::path::Path) -> anyhow::Result<Option<[f32; 4]>> {
+    let spec = infer::ModelSpec::load(dir, &geom::Raster::default())?;
+    let w = &spec.document["training"]["summary"]["gait"]["class_weights"];
+    let Some(values) = w.as_array() else {
+        return Ok(None);
+    };
+    let parsed: Vec<f32> = values
+        .iter()
+        .filter_map(|v| v.as_f64())
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .map(|v| v as f32)
+        .collect();
+    match <[f32; 4]>::try_from(parsed) {
+        Ok(w) => Ok(Some(w)),
+        Err(_) => anyhow::bail!(
+            "{}: training.summary.gait.class_weights is {w}, expected 4 positive numbers",
+            spec.path.display()
+        ),
+    }
+}

@@ -21,6 +21,8 @@ pub struct Window {
     last: Option<Frame>,
     /// Scans the pipeline refused (wrong beam count).
     pub rejected: u64,
+    /// Gait parameters after the latest stride.
+    pub gait: Option<gait::Summary>,
 }
 
 impl Window {
@@ -32,6 +34,7 @@ impl Window {
             latencies_us: Vec::with_capacity(256),
             last: None,
             rejected: 0,
+            gait: None,
         }
     }
 
@@ -98,8 +101,12 @@ pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: 
         }
         None => "no legs yet".to_string(),
     };
+    let gait = w
+        .gait
+        .as_ref()
+        .map_or_else(|| "no stride yet".to_owned(), crate::live_gait::status_text);
     let s = format!(
-        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  corrupted {} dropped {} reconnects {}{}",
+        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  {gait}  corrupted {} dropped {} reconnects {}{}",
         rate,
         p50 as f64 / 1000.0,
         p99 as f64 / 1000.0,
@@ -167,6 +174,7 @@ mod tests {
         w.scan(&f);
         let text = line(&mut w, &counters, Instant::now(), 0);
         assert!(!text.contains("STALLED"), "{text}");
+        assert!(text.contains("no stride yet"), "{text}");
         assert!(text.contains("LDS") || text.contains("seg 0"), "{text}");
     }
 }

@@ -15,6 +15,7 @@
 //! - [`stats`]: mean / sd / CV and the symmetry index.
 //! - [`analysis`]: the whole analysis and its summary.
 //! - [`smooth`]: the online (fixed-lag) and offline (Viterbi) chain smoothers.
+//! - [`live`]: parameters updated per stride while walking.
 //!
 //! ```
 //! use gait::{analyse, Config, Sample};
@@ -38,6 +39,7 @@
 pub mod analysis;
 pub mod config;
 mod error;
+pub mod live;
 pub mod phases;
 pub mod smooth;
 pub mod stats;
@@ -47,6 +49,7 @@ pub mod strides;
 pub use analysis::{analyse, Analysis, Bout, BoutEnd, Summary, Symmetry};
 pub use config::Config;
 pub use error::GaitError;
+pub use live::LiveGait;
 pub use phases::{runs, Run, Sample};
 pub use smooth::{smooth, unweight, viterbi, ChainConfig, ChainSmoother};
 pub use stats::{symmetry_index, Stat};

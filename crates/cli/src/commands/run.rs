@@ -1,10 +1,12 @@
 //! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or,
 //! with `--simulate` or no sensor named, from a built-in simulated sensor watching a simulated
 //! user walk), runs every scan through the inference pipeline (legs, velocities, occlusion, gait
-//! phase) and reports a status line per second or one JSON object per scan. Survives unplugged
+//! phase), analyses the gait per stride (status line, `--gait-out`), and reports a status line
+//! per second or one JSON object per scan. Survives unplugged
 //! cables and stalls (the driver's supervisor reconnects); every gap resets the recurrent state
 //! and starts a new segment.
 
+use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
 use crate::scene::{range_source, Scene};
 use crate::status;
@@ -59,6 +61,10 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub yaw_deg: f64,
+    /// Write the gait parameters (last 60 s of walking) after every stride as JSON lines on
+    /// the `/gait/parameters` channel to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub gait_out: Option<std::path::PathBuf>,
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -102,6 +108,8 @@ fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
+    let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
+    let mut gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
     let mounting = Mounting {
         upside_down: args.upside_down,
         yaw: args.yaw_deg.to_radians(),
@@ -162,6 +170,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 reconnected,
             } => {
                 geometry = Some(ScanGeometry::from(parameters));
+                gait.connected(parameters.scan_period_ms())?;
                 if reconnected {
                     pipeline.reset();
                 }
@@ -190,7 +199,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
-                        window.lock().expect("status window").scan(frame);
+                        let stride = gait.frame(frame)?;
+                        let mut w = window.lock().expect("status window");
+                        w.scan(frame);
+                        if stride.is_some() {
+                            w.gait = stride;
+                        }
+                        drop(w);
                         out.frame(frame)?;
                     }
                     Err(err) => {

@@ -73,13 +73,12 @@ fn walk_section(h: &mut String, w: &Walk, settings: &Settings) {
     }
     h.push_str("<h3>Leg trajectories</h3><p class=\"note\">Distance of each shin from the laser (y, m; smaller = further forward). Lines break where the leg is occluded or untracked.</p>");
     let (t0, t1) = span(&w.frames);
+    // Rows of ROW_S seconds on one time scale; a shorter walk fills one row.
+    let row_s = ROW_S.min(t1 - t0 + settings.period_s);
     let mut t = t0;
     while t < t1 {
-        h.push_str(&trajectory_row(
-            &w.frames,
-            (t, (t + ROW_S).min(t1.max(t + 1.0))),
-        ));
-        t += ROW_S;
+        h.push_str(&trajectory_row(&w.frames, (t, t + row_s)));
+        t += row_s;
     }
     h.push_str("<h3>Gait phases</h3><p class=\"legend note\">");
     for (k, name) in ["LDS", "LS/RW", "RDS", "RS/LW"].iter().enumerate() {
@@ -107,7 +106,7 @@ fn walk_section(h: &mut String, w: &Walk, settings: &Settings) {
         .collect();
     let mut t = t0;
     while t < t1 {
-        let row = (t, t + ROW_S);
+        let row = (t, t + row_s);
         let inside = |a: f64, b: f64| b >= row.0 && a <= row.1;
         let sp: Vec<_> = spans
             .iter()
@@ -123,20 +122,20 @@ fn walk_section(h: &mut String, w: &Walk, settings: &Settings) {
             .collect();
         h.push_str(&svg::timeline_row(&sp, &mk, &ex, row, WIDTH));
         h.push_str("<br>");
-        t += ROW_S;
+        t += row_s;
     }
     h.push_str("<h3>Variability</h3>");
     h.push_str(&per_stride_chart(
         w,
         "stride time (s)",
         |s| s.stride_time_s,
-        Some((1.0, 1.2)),
+        Some(tables::STRIDE_TIME_RANGE),
     ));
     h.push_str(&per_stride_chart(
         w,
         "double support (%)",
         |s| s.double_support_pct,
-        Some((25.0, 30.0)),
+        Some(tables::DOUBLE_SUPPORT_RANGE),
     ));
     h.push_str("<p class=\"note\">Included strides only; green: the typical range for older adults (see references).</p>");
     h.push_str("<h3>Symmetry</h3>");
@@ -261,6 +260,6 @@ fn stride_overlay(walks: &[Walk]) -> String {
         "stride number",
         "stride time (s)",
         (WIDTH, 240.0),
-        Some((1.0, 1.2)),
+        Some(tables::STRIDE_TIME_RANGE),
     )
 }

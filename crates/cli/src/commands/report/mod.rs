@@ -83,7 +83,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let dir = args.models.dir()?;
     let period_s = args.period_ms / 1000.0;
-    let class_weights = walk::class_weights(&dir)?;
+    let class_weights = crate::models_args::class_weights(&dir)?;
     let settings = walk::Settings {
         models: &dir,
         runtime: args.models.runtime(),

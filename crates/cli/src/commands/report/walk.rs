@@ -74,29 +74,6 @@ impl Decoder {
     }
 }
 
-/// The gait network's training class weights recorded in the model spec
-/// (`training.summary.gait.class_weights`), if it has them.
-pub fn class_weights(models: &Path) -> Result<Option<[f32; 4]>> {
-    let spec = infer::ModelSpec::load(models, &Raster::default())?;
-    let w = &spec.document["training"]["summary"]["gait"]["class_weights"];
-    let Some(values) = w.as_array() else {
-        return Ok(None);
-    };
-    let parsed: Vec<f32> = values
-        .iter()
-        .filter_map(|v| v.as_f64())
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .map(|v| v as f32)
-        .collect();
-    match <[f32; 4]>::try_from(parsed) {
-        Ok(w) => Ok(Some(w)),
-        Err(_) => anyhow::bail!(
-            "{}: training.summary.gait.class_weights is {w}, expected 4 positive numbers",
-            spec.path.display()
-        ),
-    }
-}
-
 /// The most probable phase (the first on ties).
 pub fn argmax(p: &[f32; 4]) -> GaitState {
     GaitState::ALL[(1..4).fold(0, |b, i| if p[i] > p[b] { i } else { b })]

@@ -1,0 +1,142 @@
+//! Gait parameters in `ltgad run`: the live analysis of the gait crate fed with every frame, its
+//! numbers in the status line and, with `--gait-out FILE`, one JSON line per stride on the
+//! `/gait/parameters` channel.
+
+use anyhow::{Context, Result};
+use gait::{ChainConfig, Config, LiveGait, Summary};
+use serde::Serialize;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Frames the live smoother lags behind (8 at 40 Hz is 200 ms).
+pub const LAG_FRAMES: usize = 8;
+/// Seconds of walking the live parameters summarise.
+pub const WINDOW_S: f64 = 60.0;
+/// The channel the per-stride parameters are written on.
+pub const CHANNEL: &str = "/gait/parameters";
+
+/// One line of `--gait-out`.
+#[derive(Serialize)]
+struct Message<'a> {
+    channel: &'static str,
+    timestamp_ms: u64,
+    segment: u64,
+    window_s: f64,
+    parameters: &'a Summary,
+}
+
+/// The live analysis and where its numbers go.
+pub struct GaitChannel {
+    live: Option<LiveGait>,
+    period_ms: f64,
+    class_weights: Option<[f32; 4]>,
+    out: Option<(PathBuf, BufWriter<File>)>,
+}
+
+impl GaitChannel {
+    /// Undoing `class_weights` (if any), writing to `out` (if given).
+    pub fn new(class_weights: Option<[f32; 4]>, out: Option<&Path>) -> Result<GaitChannel> {
+        let out = match out {
+            Some(p) => {
+                let f = File::create(p).with_context(|| format!("creating {}", p.display()))?;
+                Some((p.to_path_buf(), BufWriter::new(f)))
+            }
+            None => None,
+        };
+        Ok(GaitChannel {
+            live: None,
+            period_ms: 0.0,
+            class_weights,
+            out,
+        })
+    }
+
+    /// A sensor with this scan period is connected: (re)starts the analysis if the period is new.
+    pub fn connected(&mut self, period_ms: f64) -> Result<()> {
+        if self.live.is_none() || period_ms != self.period_ms {
+            let chain = ChainConfig {
+                period_s: period_ms / 1000.0,
+                ..ChainConfig::default()
+            };
+            let live = LiveGait::new(
+                &chain,
+                LAG_FRAMES,
+                self.class_weights,
+                Config::default(),
+                WINDOW_S,
+            )?;
+            self.live = Some(live);
+            self.period_ms = period_ms;
+        }
+        Ok(())
+    }
+
+    /// Adds one frame; returns the parameters when a stride has just completed.
+    pub fn frame(&mut self, frame: &infer::Frame) -> Result<Option<Summary>> {
+        let Some(live) = self.live.as_mut() else {
+            return Ok(None);
+        };
+        let (r, l) = (&frame.legs.right, &frame.legs.left);
+        let leg = |x: f64, occluded: bool| if occluded { f64::NAN } else { x };
+        let legs = [
+            leg(r.x, r.occluded),
+            leg(r.y, r.occluded),
+            leg(l.x, l.occluded),
+            leg(l.y, l.occluded),
+        ];
+        let time_s = frame.timestamp_ms as f64 / 1000.0;
+        let Some(summary) = live
+            .push(time_s, frame.gait.probabilities, legs, frame.segment)
+            .with_context(|| format!("gait analysis at {} ms", frame.timestamp_ms))?
+            .copied()
+        else {
+            return Ok(None);
+        };
+        if let Some((path, out)) = self.out.as_mut() {
+            let message = Message {
+                channel: CHANNEL,
+                timestamp_ms: frame.timestamp_ms,
+                segment: frame.segment,
+                window_s: WINDOW_S,
+                parameters: &summary,
+            };
+            serde_json::to_writer(&mut *out, &message)?;
+            out.write_all(b"\n")
+                .and_then(|()| out.flush())
+                .with_context(|| format!("writing {}", path.display()))?;
+        }
+        Ok(Some(summary))
+    }
+}
+
+/// The parameters as the status line shows them.
+pub fn status_text(s: &Summary) -> String {
+    let mean = |x: Option<gait::Stat>| x.map_or(f64::NAN, |x| x.mean);
+    format!(
+        "cadence {:.0}/min stride {:.2} s DS {:.0}% SI {:.0}%",
+        s.cadence_steps_per_min.unwrap_or(f64::NAN),
+        mean(s.stride_time_s),
+        mean(s.double_support_pct),
+        s.symmetry.step_time_pct.unwrap_or(f64::NAN)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_status_text_names_each_parameter() {
+        let stat = |mean| gait::Stat::of([mean]);
+        let mut s = gait::analyse(&[], &Config::default()).unwrap().summary;
+        s.cadence_steps_per_min = Some(96.4);
+        s.stride_time_s = stat(1.245);
+        s.double_support_pct = stat(30.2);
+        s.symmetry.step_time_pct = Some(19.6);
+        assert_eq!(
+            status_text(&s),
+            "cadence 96/min stride 1.25 s DS 30% SI 20%"
+        );
+    }
+}
