@@ -185,3 +185,20 @@ impl Recording {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn usable_gait_codes_keep_only_the_gait_segments() {
+        let mut rec = Recording::new("r");
+        for _ in 0..6 {
+            rec.push_frame([], [0.0; 4]);
+        }
+        assert_eq!(rec.usable_gait_codes(), vec![0; 6], "no gait codes at all");
+        rec.gait = Some(vec![1, 2, 3, 4, 1, 2]);
+        rec.gait_segments = vec![Segment { start: 1, end: 2 }, Segment { start: 4, end: 4 }];
+        assert_eq!(rec.usable_gait_codes(), vec![0, 2, 3, 0, 1, 0]);
+    }
+}
