@@ -71,19 +71,16 @@ pub fn compare(
         .with_context(|| format!("analysing the annotations of {}", rec.name))?
         .summary;
     let mut decoders = BTreeMap::new();
-    let mut weightings = vec![(None, "")];
+    let mut weightings = vec![None];
     if settings.class_weights.is_some() {
-        weightings.push((settings.class_weights, "+unweighted"));
+        weightings.push(settings.class_weights);
     }
-    for (weights, suffix) in weightings {
+    for weights in weightings {
         for phases in Phases::ALL {
             let decoder = settings.decoder.with(phases, weights);
-            let name = serde_json::to_value(phases)?
-                .as_str()
-                .map_or_else(String::new, |s| format!("{s}{suffix}"));
             let result = decoded(&labels, frames, probabilities, settings, decoder, &truth)
                 .with_context(|| format!("analysing {}", rec.name))?;
-            decoders.insert(name, result);
+            decoders.insert(decoder.key(), result);
         }
     }
     // The online smoother at shorter lags, with the report's weighting: what live use costs.

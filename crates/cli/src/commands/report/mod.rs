@@ -54,6 +54,8 @@ struct Document<'a> {
     generator: String,
     models: String,
     decoder: Decoder,
+    /// The decoder's name in each walk's `vs_annotations.decoders`.
+    decoder_key: String,
     period_s: f64,
     config: Config,
     walks: Vec<WalkJson<'a>>,
@@ -114,6 +116,7 @@ pub fn run(args: Args) -> Result<()> {
             generator: format!("ltgad report {}", env!("CARGO_PKG_VERSION")),
             models: dir.display().to_string(),
             decoder: settings.decoder,
+            decoder_key: settings.decoder.key(),
             period_s,
             config: settings.config,
             walks: walks

@@ -218,19 +218,7 @@ pub fn quality(w: &Walk) -> String {
 
 /// Annotated vs predicted parameters, for the report's decoder.
 pub fn vs_annotations(c: &Comparison, d: &Decoder) -> String {
-    let key = format!(
-        "{}{}",
-        match d.phases {
-            Phases::Raw => "raw",
-            Phases::Online => "online",
-            Phases::Offline => "offline",
-        },
-        if d.class_weights.is_some() {
-            "+unweighted"
-        } else {
-            ""
-        }
-    );
+    let key = d.key();
     let Some(p) = c.decoders.get(&key) else {
         return String::new();
     };

@@ -64,6 +64,18 @@ impl Decoder {
         })
     }
 
+    /// Its name among the compared decoders: `raw`, `online` or `offline`, with `+unweighted`
+    /// when it undoes the class weights.
+    pub fn key(&self) -> String {
+        let base = match self.phases {
+            Phases::Raw => "raw",
+            Phases::Online => "online",
+            Phases::Offline => "offline",
+        };
+        let suffix = if self.class_weights.is_some() { "+unweighted" } else { "" };
+        format!("{base}{suffix}")
+    }
+
     /// The same decoder with another smoother and class weights.
     pub fn with(self, phases: Phases, class_weights: Option<[f32; 4]>) -> Decoder {
         Decoder {
