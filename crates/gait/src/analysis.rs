@@ -119,8 +119,15 @@ pub struct Analysis {
 pub fn analyse(samples: &[Sample], config: &Config) -> Result<Analysis, GaitError> {
     let runs = runs(samples, config)?;
     let events = events(&runs);
-    let steps = steps(&runs, &events, samples, config);
+    let mut steps = steps(&runs, &events, samples, config);
+    mark_irregular(&mut steps, |s| s.step_time_s, |s| &mut s.exclusion, config);
     let mut strides = strides(&runs, &events, &steps, config);
+    mark_irregular(
+        &mut strides,
+        |s| s.stride_time_s,
+        |s| &mut s.exclusion,
+        config,
+    );
     let bouts = bouts(&mut strides);
     let summary = summarise(&steps, &strides, bouts.len());
     Ok(Analysis {
@@ -130,6 +137,39 @@ pub fn analyse(samples: &[Sample], config: &Config) -> Result<Analysis, GaitErro
         strides,
         bouts,
     })
+}
+
+/// Marks the included items whose duration is more than `config.max_ratio` times the median of
+/// the included ones (or less than the median over it), when there are at least five.
+fn mark_irregular<T>(
+    items: &mut [T],
+    duration: fn(&T) -> f64,
+    exclusion: fn(&mut T) -> &mut Option<Exclusion>,
+    config: &Config,
+) {
+    let mut d = Vec::with_capacity(items.len());
+    for i in items.iter_mut() {
+        if exclusion(i).is_none() {
+            d.push(duration(i));
+        }
+    }
+    if d.len() < 5 {
+        return;
+    }
+    d.sort_by(f64::total_cmp);
+    let n = d.len();
+    let median = if n % 2 == 1 {
+        d[n / 2]
+    } else {
+        (d[n / 2 - 1] + d[n / 2]) / 2.0
+    };
+    for i in items.iter_mut() {
+        let t = duration(i);
+        let e = exclusion(i);
+        if e.is_none() && (t > median * config.max_ratio || t * config.max_ratio < median) {
+            *e = Some(Exclusion::Irregular);
+        }
+    }
 }
 
 /// Groups contiguous included strides into bouts and numbers them in `strides`.
@@ -286,6 +326,52 @@ mod tests {
         let bouts: Vec<_> = a.strides.iter().map(|s| s.bout).collect();
         assert_eq!(bouts, vec![Some(0), None, Some(1), Some(1)]);
         assert_eq!((a.summary.strides, a.summary.strides_excluded), (3, 1));
+    }
+
+    #[test]
+    fn a_missed_double_support_makes_an_irregular_stride() {
+        // Five 1.2 s strides, then one where LDS never shows: LS/RW and RS/LW run on for a
+        // second cycle (2.4 s), then two more regular strides.
+        let cycle = &TWO_STRIDES[1..13];
+        let mut codes = vec![4];
+        for _ in 0..5 {
+            codes.extend(cycle);
+        }
+        codes.extend([1, 1, 2, 2, 2, 2, 3, 3, 4, 4, 4, 4]);
+        codes.extend([2, 2, 2, 2, 2, 2, 3, 3, 4, 4, 4, 4]);
+        for _ in 0..2 {
+            codes.extend(cycle);
+        }
+        codes.push(1);
+        let a = analyse(&samples(&codes), &Config::default()).unwrap();
+        let ex: Vec<_> = a.strides.iter().map(|s| s.exclusion).collect();
+        let mut want = vec![None; 5];
+        want.push(Some(Exclusion::OutOfOrder));
+        want.extend([None, None]);
+        assert_eq!(
+            ex, want,
+            "LDS → LS/RW → RDS → RS/LW → LS/RW is out of order"
+        );
+        // Along the chain but twice as long (as a chain smoother makes it): irregular.
+        let mut codes = vec![4];
+        for _ in 0..5 {
+            codes.extend(cycle);
+        }
+        codes.extend([
+            1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 4, 4,
+        ]);
+        codes.extend(cycle);
+        codes.push(1);
+        let a = analyse(&samples(&codes), &Config::default()).unwrap();
+        let ex: Vec<_> = a.strides.iter().map(|s| s.exclusion).collect();
+        assert_eq!(ex[5], Some(Exclusion::Irregular), "{ex:?}");
+        assert!(
+            ex[..5].iter().chain(&ex[6..]).all(Option::is_none),
+            "{ex:?}"
+        );
+        assert_eq!(a.bouts.len(), 2);
+        assert_eq!(a.bouts[0].ended_by, BoutEnd::Implausible);
+        assert!((a.summary.stride_time_s.unwrap().mean - 1.2).abs() < 1e-9);
     }
 
     #[test]

@@ -16,6 +16,10 @@ pub struct Config {
     pub min_step_s: f64,
     /// Shortest plausible stride, s. Default 0.5 s.
     pub min_stride_s: f64,
+    /// A step or stride more than this many times longer (or shorter) than the walk's median
+    /// is irregular: typically a missed or a spurious double support, which doubles or halves
+    /// one cycle. Applied from five steps or strides on. Default 1.6.
+    pub max_ratio: f64,
 }
 
 impl Default for Config {
@@ -25,6 +29,7 @@ impl Default for Config {
             stop_s: 2.0,
             min_step_s: 0.2,
             min_stride_s: 0.5,
+            max_ratio: 1.6,
         }
     }
 }
@@ -38,6 +43,7 @@ impl Config {
             ("min_step_s", self.min_step_s),
             ("min_stride_s", self.min_stride_s),
         ];
+        // max_ratio is a ratio, checked below.
         for (field, value) in fields {
             if !(value.is_finite() && value > 0.0) {
                 return Err(GaitError::BadConfig {
@@ -46,6 +52,13 @@ impl Config {
                     expected: "a positive number of seconds",
                 });
             }
+        }
+        if !(self.max_ratio.is_finite() && self.max_ratio > 1.0) {
+            return Err(GaitError::BadConfig {
+                field: "max_ratio",
+                value: self.max_ratio,
+                expected: "a number above 1",
+            });
         }
         if self.min_step_s >= self.stop_s {
             return Err(GaitError::BadConfig {

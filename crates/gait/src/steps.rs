@@ -39,6 +39,8 @@ pub enum Exclusion {
     OutOfOrder,
     /// Shorter than the plausible minimum.
     TooShort,
+    /// Far from the walk's median (see [`Config::max_ratio`]).
+    Irregular,
 }
 
 /// An entry into a double support.

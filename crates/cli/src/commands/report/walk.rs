@@ -72,7 +72,11 @@ impl Decoder {
             Phases::Online => "online",
             Phases::Offline => "offline",
         };
-        let suffix = if self.class_weights.is_some() { "+unweighted" } else { "" };
+        let suffix = if self.class_weights.is_some() {
+            "+unweighted"
+        } else {
+            ""
+        };
         format!("{base}{suffix}")
     }
 
