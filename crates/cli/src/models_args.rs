@@ -41,7 +41,15 @@ impl ModelArgs {
 /// [`gait::unweight`]).
 pub fn class_weights(dir: &std::path::Path) -> anyhow::Result<Option<[f32; 4]>> {
     let spec = infer::ModelSpec::load(dir, &geom::Raster::default())?;
-    let w = &spec.document["training"]["summary"]["gait"]["class_weights"];
+    class_weights_of(&spec.document, &spec.path.display().to_string())
+}
+
+/// [`class_weights`] of a model spec document read from `origin`.
+pub fn class_weights_of(
+    spec: &serde_json::Value,
+    origin: &str,
+) -> anyhow::Result<Option<[f32; 4]>> {
+    let w = &spec["training"]["summary"]["gait"]["class_weights"];
     let Some(values) = w.as_array() else {
         return Ok(None);
     };
@@ -54,8 +62,7 @@ pub fn class_weights(dir: &std::path::Path) -> anyhow::Result<Option<[f32; 4]>> 
     match <[f32; 4]>::try_from(parsed) {
         Ok(w) => Ok(Some(w)),
         Err(_) => anyhow::bail!(
-            "{}: training.summary.gait.class_weights is {w}, expected 4 positive numbers",
-            spec.path.display()
+            "{origin}: training.summary.gait.class_weights is {w}, expected 4 positive numbers"
         ),
     }
 }

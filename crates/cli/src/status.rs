@@ -23,6 +23,8 @@ pub struct Window {
     pub rejected: u64,
     /// Gait parameters after the latest stride.
     pub gait: Option<gait::Summary>,
+    /// What the recording is doing (empty when not recording).
+    pub recording: String,
 }
 
 impl Window {
@@ -35,6 +37,7 @@ impl Window {
             last: None,
             rejected: 0,
             gait: None,
+            recording: String::new(),
         }
     }
 
@@ -106,14 +109,15 @@ pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: 
         .as_ref()
         .map_or_else(|| "no stride yet".to_owned(), crate::live_gait::status_text);
     let s = format!(
-        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  {gait}  corrupted {} dropped {} reconnects {}{}",
+        "{:5.1} Hz  latency p50 {:.2} p99 {:.2} ms  {legs}  {gait}  corrupted {} dropped {} reconnects {}{}{}",
         rate,
         p50 as f64 / 1000.0,
         p99 as f64 / 1000.0,
         stats.checksum_errors + stats.bad_replies + stats.frame_errors + w.rejected + corrupted_extra,
         stats.discontinuities,
         stats.reconnects,
-        if stalled { "  STALLED" } else { "" }
+        if stalled { "  STALLED" } else { "" },
+        w.recording
     );
     w.started = now;
     w.scans = 0;

@@ -241,3 +241,66 @@ fn report_html_renders_in_headless_chromium() {
         bytes.len()
     );
 }
+
+#[test]
+fn report_of_an_mcap_recording_agrees_with_the_live_parameters() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mcap = tmp.path().join("walk.mcap");
+    let live = tmp.path().join("gait.jsonl");
+    let out = ltgad(&[
+        "run",
+        "--simulate",
+        "--scans",
+        "400",
+        "--seed",
+        "4",
+        "--format",
+        "jsonl",
+        "--record",
+        mcap.to_str().unwrap(),
+        "--gait-out",
+        live.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let last: Value = serde_json::from_str(
+        std::fs::read_to_string(&live)
+            .unwrap()
+            .lines()
+            .last()
+            .expect("a stride"),
+    )
+    .unwrap();
+    let out = ltgad(&[
+        "report",
+        mcap.to_str().unwrap(),
+        "--json",
+        "--phases",
+        "online",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let walk = &doc["walks"][0];
+    assert_eq!(walk["name"], "walk.mcap");
+    assert!(walk["vs_annotations"].is_null());
+    assert_eq!(walk["data_quality"]["tracked_frames"], 400);
+    // Same predictions, same smoother: the live window's last numbers are the file's (the live
+    // analysis stops at the last stride, the file's steps run to the end).
+    let (s, p) = (&walk["summary"], &last["parameters"]);
+    assert_eq!(s["strides"], p["strides"], "{s}\n{p}");
+    for key in ["double_support_pct.mean", "stride_time_s.mean"] {
+        assert!((num(s, key) - num(p, key)).abs() < 1e-9, "{key}: {s}\n{p}");
+    }
+    let (a, b) = (
+        num(s, "cadence_steps_per_min"),
+        num(p, "cadence_steps_per_min"),
+    );
+    assert!((a - b).abs() < 2.0, "cadence {a} vs live {b}");
+}

@@ -78,6 +78,44 @@ impl ScanGeometry {
     }
 }
 
+impl ScanGeometry {
+    /// The inverse of [`ScanGeometry::points_into`] for cluster 1: the ranges (mm) of the beams
+    /// `first_step..first_step + out.len()` that would have produced `points` (walker frame, m).
+    /// Each point goes to the beam nearest its bearing; where several share a beam the nearest
+    /// point wins, as a laser sees it. Beams without a point, and points off the beams or outside
+    /// `[DMIN, DMAX]`, are 0 (no return). Returns how many points were not kept.
+    pub fn ranges_from_points(
+        &self,
+        mounting: &Mounting,
+        first_step: u32,
+        points: impl IntoIterator<Item = [f64; 2]>,
+        out: &mut [u32],
+    ) -> usize {
+        out.fill(0);
+        let mut lost = 0;
+        let steps_per_radian = f64::from(self.ares) / TAU;
+        for p in points {
+            let (theta, d) = mounting.from_walker(p);
+            let step =
+                (theta * steps_per_radian + f64::from(self.afrt)).round() - f64::from(first_step);
+            let mm = (d * 1000.0).round();
+            let slot = (step >= 0.0 && step < out.len() as f64).then_some(step as usize);
+            match slot {
+                Some(i) if self.is_valid_range(mm as u32) && mm <= f64::from(u32::MAX) => {
+                    if out[i] != 0 {
+                        lost += 1;
+                    }
+                    if out[i] == 0 || (mm as u32) < out[i] {
+                        out[i] = mm as u32;
+                    }
+                }
+                _ => lost += 1,
+            }
+        }
+        lost
+    }
+}
+
 /// How the laser is mounted on the walker.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mounting {
@@ -118,6 +156,36 @@ impl Mounting {
     pub fn to_walker(&self, theta: f64, d: f64) -> [f64; 2] {
         let (o, dir) = self.beam(theta);
         [o[0] + d * dir[0], o[1] + d * dir[1]]
+    }
+
+    /// The step angle and range (m) of the beam through walker-frame point `p`: the inverse of
+    /// [`Mounting::to_walker`], with the angle in `(−π, π]`.
+    pub fn from_walker(&self, p: [f64; 2]) -> (f64, f64) {
+        let (dx, dy) = (p[0] - self.offset[0], p[1] - self.offset[1]);
+        let phi = (-dx).atan2(dy);
+        let sign = if self.upside_down { -1.0 } else { 1.0 };
+        let theta = sign * (phi - self.yaw);
+        // Back into (−π, π].
+        let theta = theta - TAU * ((theta + std::f64::consts::PI) / TAU).ceil() + TAU;
+        (theta, dx.hypot(dy))
+    }
+
+    /// The laser's frame in the walker frame (with `z` up), for 3D tools: the translation and the
+    /// rotation quaternion `[x, y, z, w]`. The laser frame has `x` along step `AFRT` and step
+    /// angles turning counter-clockwise about its `z` axis (the usual laser-scan convention), so
+    /// the point at step angle `θ` and range `d` is `(d·cos θ, d·sin θ, 0)` there and lands on
+    /// [`Mounting::to_walker`]. Upright it is a turn of `yaw + 90°` about `z`; upside down, a half
+    /// turn about the laser's `x` axis comes first.
+    pub fn laser_frame(&self) -> ([f64; 3], [f64; 4]) {
+        let half = (self.yaw + std::f64::consts::FRAC_PI_2) / 2.0;
+        let (s, c) = half.sin_cos();
+        // q = qz(yaw + 90°) · qx(180°) upside down, qz(yaw + 90°) upright.
+        let rotation = if self.upside_down {
+            [c, s, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, s, c]
+        };
+        ([self.offset[0], self.offset[1], 0.0], rotation)
     }
 }
 
@@ -164,6 +232,79 @@ mod tests {
         };
         let p = offset.to_walker(0.0, 1.0);
         assert!((p[0] - 0.1).abs() < 1e-12 && (p[1] - 0.8).abs() < 1e-12);
+    }
+
+    #[test]
+    fn laser_frame_carries_scan_points_onto_the_walker_frame() {
+        let rotate = |q: [f64; 4], v: [f64; 3]| {
+            let [x, y, z, w] = q;
+            let (u, s) = ([x, y, z], w);
+            let cross = |a: [f64; 3], b: [f64; 3]| {
+                [
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ]
+            };
+            let t = cross(u, v).map(|c| 2.0 * c);
+            let ut = cross(u, t);
+            [0, 1, 2].map(|i| v[i] + s * t[i] + ut[i])
+        };
+        for upside_down in [false, true] {
+            for yaw in [0.0, 0.4, -2.0] {
+                let m = Mounting {
+                    upside_down,
+                    yaw,
+                    offset: [0.05, -0.1],
+                };
+                let (t, q) = m.laser_frame();
+                let norm: f64 = q.iter().map(|v| v * v).sum();
+                assert!((norm - 1.0).abs() < 1e-12);
+                for theta in [-2.0, -0.3, 0.0, 1.1, 2.09] {
+                    let d = 0.8;
+                    let p = rotate(q, [d * f64::cos(theta), d * f64::sin(theta), 0.0]);
+                    let want = m.to_walker(theta, d);
+                    assert!((p[0] + t[0] - want[0]).abs() < 1e-12, "{m:?} {theta}");
+                    assert!((p[1] + t[1] - want[1]).abs() < 1e-12, "{m:?} {theta}");
+                    assert!(p[2].abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn points_back_to_ranges() {
+        let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+        for m in [
+            Mounting::default(),
+            Mounting {
+                upside_down: true,
+                yaw: 0.3,
+                offset: [0.02, -0.1],
+            },
+        ] {
+            let ranges: Vec<u32> = (0..682).map(|i| 300 + (i * 7) % 5000).collect();
+            let mut points = Vec::new();
+            g.points_into(&m, 44, 1, &ranges, &mut points);
+            let (theta, d) = m.from_walker(points[10]);
+            assert!((theta - g.step_angle(54.0)).abs() < 1e-9 && (d - 0.37).abs() < 1e-9);
+            let mut back = vec![0; 682];
+            assert_eq!(
+                g.ranges_from_points(&m, 44, points.iter().copied(), &mut back),
+                0
+            );
+            assert_eq!(back, ranges);
+            // A nearer point on a beam wins; a point behind the laser is lost.
+            let near = m.to_walker(g.step_angle(100.0), 0.25);
+            let behind = m.to_walker(std::f64::consts::PI, 1.0);
+            let lost = g.ranges_from_points(
+                &m,
+                44,
+                points.iter().copied().chain([near, behind]),
+                &mut back,
+            );
+            assert_eq!((lost, back[56]), (2, 250));
+        }
     }
 
     #[test]

@@ -8,12 +8,14 @@
 
 use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
+use crate::recording::{self, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
 use anyhow::Context;
 use geom::{Mounting, ScanGeometry};
 use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
 use infer::{Pipeline, PipelineConfig, ScanInput};
+use record::{DiagnosticEvent, RecorderOptions};
 use scip::{Endpoint, Event, Model, Supervisor, SupervisorConfig};
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -68,6 +70,8 @@ pub struct Args {
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
+    #[command(flatten)]
+    pub record: RecordArgs,
 }
 
 /// Output formats.
@@ -110,6 +114,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
     let mut gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
+    let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = Mounting {
         upside_down: args.upside_down,
         yaw: args.yaw_deg.to_radians(),
@@ -133,6 +138,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             (endpoint, Some(thread))
         }
     };
+    let source = match &endpoint {
+        _ if simulator.is_some() => {
+            format!("simulated {} seed {}", args.sim_model.name(), args.seed)
+        }
+        endpoint => endpoint.to_string(),
+    };
+    let run = recording::run_info(mounting, &[("source", source)]);
+    let recorder = args.record.start(run, RecorderOptions::default())?;
+    if let Some(r) = &recorder {
+        r.models(models_fields);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
@@ -143,6 +159,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         move || connect_endpoint.open(Duration::from_millis(200)),
         SupervisorConfig::default(),
     );
+    if let Some(r) = &recorder {
+        r.counters(reader.counters().clone());
+    }
     let window = status::shared();
     let printer_stop = Arc::new(AtomicBool::new(false));
     let printer = (args.format == Format::Text).then(|| {
@@ -163,6 +182,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         && args.scans.is_none_or(|n| summary.scans < n)
         && deadline.is_none_or(|d| Instant::now() < d)
     {
+        let mut connected = false;
         match reader.next_event() {
             Event::Connected {
                 parameters,
@@ -179,15 +199,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 } else {
                     "connected to"
                 };
-                eprintln!(
+                let text = format!(
                     "{what} {} ({}) at {endpoint}",
                     parameters.model, version.serial
                 );
+                eprintln!("{text}");
+                if let Some(r) = &recorder {
+                    let event = if reconnected {
+                        DiagnosticEvent::Reconnected
+                    } else {
+                        DiagnosticEvent::Connected
+                    };
+                    r.event(event, text);
+                }
+                connected = true;
             }
             Event::Scan(scan) => {
                 let Some(geometry) = geometry.as_ref() else {
                     continue;
                 };
+                if let Some(r) = &recorder {
+                    r.scan(scan);
+                }
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -205,6 +238,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         if stride.is_some() {
                             w.gait = stride;
                         }
+                        if let Some(r) = &recorder {
+                            r.prediction(&recording::prediction_of(frame));
+                            if summary.scans % 20 == 1 {
+                                w.recording = recording::status_note(r);
+                            }
+                        }
                         drop(w);
                         out.frame(frame)?;
                     }
@@ -219,6 +258,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Event::Discontinuity(gap) => {
                 pipeline.reset();
+                if let Some(r) = &recorder {
+                    r.event(DiagnosticEvent::Discontinuity, gap.error.to_string());
+                }
                 eprintln!(
                     "gap in the scan stream ({}); tracking state reset, segment {}",
                     gap.error,
@@ -230,8 +272,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 delay,
                 error,
             } => {
-                eprintln!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
+                let text = format!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
+                eprintln!("{text}");
+                if let Some(r) = &recorder {
+                    r.event(DiagnosticEvent::Retrying, text);
+                }
             }
+        }
+        if let (true, Some(r), Some(device)) = (connected, &recorder, reader.device()) {
+            r.sensor(device.parameters(), device.version(), device.info());
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
@@ -240,6 +289,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let stats = reader.stats();
     drop(reader);
+    if let Some(r) = recorder {
+        recording::finish(r);
+    }
     if let Some(thread) = simulator {
         thread.stop().context("simulated sensor")?;
     }
@@ -286,20 +338,22 @@ impl Summary {
 }
 
 /// Per-scan output on stdout.
-struct Output {
+pub struct Output {
     format: Format,
     buf: Vec<u8>,
 }
 
 impl Output {
-    fn new(format: Format) -> Output {
+    /// Output in `format`.
+    pub fn new(format: Format) -> Output {
         Output {
             format,
             buf: Vec::with_capacity(1024),
         }
     }
 
-    fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
+    /// Prints `frame` (jsonl only).
+    pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
         if self.format != Format::Jsonl {
             return Ok(());
         }

@@ -1,6 +1,7 @@
 """Type stubs of the native module ltgad._ltgad."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,7 @@ class DatasetError(LtgadError): ...
 class LabelError(LtgadError): ...
 class SimulationError(LtgadError): ...
 class InferenceError(LtgadError): ...
+class RecordingError(LtgadError): ...
 
 Frame = dict[str, Any]
 
@@ -119,7 +121,16 @@ def scan_to_points(
     yaw: float = 0.0,
     offset: tuple[float, float] = (0.0, 0.0),
 ) -> npt.NDArray[np.float64]: ...
+def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
+def read_mcap(path: str | PathLike[str], strict: bool = False) -> dict[str, Any]:
+    """An MCAP recording as arrays: ``scans`` (``host_time_ns``, ``sensor_time_ms``, ``first_step``,
+    ``cluster``, ``beams`` (n,), ``ranges_mm`` uint32 (n, max beams), 0 = no return),
+    ``predictions`` (``timestamp_ms``, ``host_time_ns``, ``segment``, ``latency_us`` (m,), ``legs``
+    float64 (m, 2, 4) right/left x, y, vx, vy, ``confidence`` float32 (m, 2), ``occluded`` bool
+    (m, 2), ``gait_code`` uint8 (m,), ``probabilities`` float32 (m, 4)), ``metadata`` (name → list
+    of dicts), ``events`` (host time, event, detail) and ``error`` (None, or why reading stopped
+    early; ``strict=True`` raises RecordingError instead)."""
 def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
 def simulate(
     frames: int,

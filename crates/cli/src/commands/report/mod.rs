@@ -1,10 +1,12 @@
-//! `ltgad report --data DIR... [--out report.html] [--json]`: the gait parameters of walks, as
+//! `ltgad report [FILE.mcap...] [--data DIR...] [--out report.html] [--json]`: the gait
+//! parameters of walks (recorded by `ltgad run --record`, or LTGAD recordings tracked in batch), as
 //! one self-contained HTML page a physiotherapist reads (summary against typical ranges, leg
 //! trajectories, phase timeline, per-stride table, variability and symmetry, data quality) and
 //! as JSON with the same numbers. Several walks at once are compared side by side.
 
 mod compare;
 mod html;
+mod mcap;
 mod svg;
 mod tables;
 mod walk;
@@ -19,8 +21,11 @@ pub use walk::{Decoder, Phases};
 /// Options.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// MCAP recordings of `ltgad run --record` (their recorded predictions are analysed).
+    #[arg(value_name = "FILE.mcap")]
+    pub files: Vec<PathBuf>,
     /// LTGAD recording folders, or folders of recordings (each tracked in batch).
-    #[arg(long, required = true, num_args = 1.., value_name = "DIR")]
+    #[arg(long, num_args = 1.., value_name = "DIR")]
     pub data: Vec<PathBuf>,
     /// Write the HTML report here.
     #[arg(long, value_name = "FILE")]
@@ -77,15 +82,24 @@ struct WalkJson<'a> {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<()> {
+    if args.files.is_empty() && args.data.is_empty() {
+        bail!("no walks named: give FILE.mcap recordings, --data DIR (LTGAD recordings), or both");
+    }
     if args.out.is_none() && !args.json {
         bail!("nothing to write: give --out FILE.html, --json, or both");
     }
     if !(args.period_ms.is_finite() && args.period_ms > 0.0) {
         bail!("--period-ms {} is not a positive number", args.period_ms);
     }
-    let dir = args.models.dir()?;
+    // MCAP recordings carry their predictions: models are needed for LTGAD recordings only.
+    let (dir, class_weights) = if args.data.is_empty() {
+        (PathBuf::from("(recorded predictions)"), None)
+    } else {
+        let dir = args.models.dir()?;
+        let w = crate::models_args::class_weights(&dir)?;
+        (dir, w)
+    };
     let period_s = args.period_ms / 1000.0;
-    let class_weights = crate::models_args::class_weights(&dir)?;
     let settings = walk::Settings {
         models: &dir,
         runtime: args.models.runtime(),
@@ -104,8 +118,15 @@ pub fn run(args: Args) -> Result<()> {
         },
         config: Config::default(),
         class_weights,
+        unweight: !args.keep_class_weights,
     };
-    let walks = walk::walks(&args.data, &settings)?;
+    let mut walks = Vec::new();
+    for file in &args.files {
+        walks.push(mcap::walk(file, &settings)?);
+    }
+    if !args.data.is_empty() {
+        walks.extend(walk::walks(&args.data, &settings)?);
+    }
     if let Some(out) = &args.out {
         let page = html::page(&walks, &settings);
         std::fs::write(out, page).with_context(|| format!("writing {}", out.display()))?;

@@ -5,7 +5,6 @@
 
 use super::compare::{compare, Comparison};
 use anyhow::{Context, Result};
-use dataset::Recording;
 use gait::{Analysis, ChainConfig, Config, Sample};
 use geom::{GaitState, Raster};
 use serde::Serialize;
@@ -171,6 +170,8 @@ pub struct Settings<'a> {
     pub decoder: Decoder,
     /// The models' training class weights.
     pub class_weights: Option<[f32; 4]>,
+    /// Undo the class weights of the models that made the probabilities.
+    pub unweight: bool,
     /// The analysis thresholds.
     pub config: Config,
 }
@@ -240,7 +241,12 @@ pub fn walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
         );
         let analysis = gait::analyse(&samples(&frames), &settings.config)
             .with_context(|| format!("analysing {}", path.display()))?;
-        let quality = quality(rec, &frames, settings.period_s);
+        let quality = quality_of(
+            &frames,
+            rec.frames(),
+            rec.segments.len().saturating_sub(1),
+            (rec.frames() - frames.len()) as f64 * settings.period_s,
+        );
         let vs_annotations = match &rec.gait {
             Some(_) => Some(compare(rec, &frames, &probabilities, settings)?),
             None => None,
@@ -280,14 +286,16 @@ pub fn samples(frames: &[Tracked]) -> Vec<Sample> {
         .collect()
 }
 
-fn quality(rec: &Recording, frames: &[Tracked], period_s: f64) -> Quality {
+/// The data quality of `frames` out of `total` frames, with `gaps` restarts and `untracked_s`
+/// seconds not tracked.
+pub fn quality_of(frames: &[Tracked], total: usize, gaps: usize, untracked_s: f64) -> Quality {
     let n = frames.len().max(1) as f64;
     let pct = |count: usize| 100.0 * count as f64 / n;
     Quality {
-        frames: rec.frames(),
+        frames: total,
         tracked_frames: frames.len(),
-        gaps: rec.segments.len().saturating_sub(1),
-        untracked_s: (rec.frames() - frames.len()) as f64 * period_s,
+        gaps,
+        untracked_s,
         occluded_pct: pct(frames.iter().filter(|f| f.occluded.contains(&true)).count()),
         low_confidence_pct: pct(frames
             .iter()
