@@ -1,8 +1,8 @@
 //! The command-line grammar (clap derive). Each command's options live with its module.
 
 use crate::commands::{
-    bench, dataset_generate, dataset_info, eval, export, import, recording_info, replay, run,
-    sensor, sim_sensor,
+    bench, dataset_generate, dataset_info, eval, export, import, recording_info, replay, report,
+    run, sensor, sim_sensor,
 };
 use clap::{Parser, Subcommand};
 
@@ -25,6 +25,8 @@ pub enum Command {
     Bench(bench::Args),
     /// Tracking and gait accuracy of the models on LTGAD recordings.
     Eval(eval::Args),
+    /// Gait parameters of recorded walks: an HTML report for a physiotherapist and/or JSON.
+    Report(report::Args),
     /// Run a recording's scans through the pipeline again (same models: same predictions).
     Replay(replay::Args),
     /// MCAP recordings of `ltgad run --record`: inspect.

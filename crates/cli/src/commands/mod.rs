@@ -8,6 +8,7 @@ pub mod export;
 pub mod import;
 pub mod recording_info;
 pub mod replay;
+pub mod report;
 pub mod run;
 pub mod sensor;
 pub mod sim_sensor;
@@ -20,6 +21,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Eval(args) => eval::run(args),
+        Command::Report(args) => report::run(args),
         Command::Replay(args) => replay::run(args),
         Command::Import(args) => import::run(args),
         Command::Export(args) => export::run(args),

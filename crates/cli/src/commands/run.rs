@@ -1,10 +1,12 @@
 //! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or,
 //! with `--simulate` or no sensor named, from a built-in simulated sensor watching a simulated
 //! user walk), runs every scan through the inference pipeline (legs, velocities, occlusion, gait
-//! phase) and reports a status line per second or one JSON object per scan. Survives unplugged
+//! phase), analyses the gait per stride (status line, `--gait-out`), and reports a status line
+//! per second or one JSON object per scan. Survives unplugged
 //! cables and stalls (the driver's supervisor reconnects); every gap resets the recurrent state
 //! and starts a new segment.
 
+use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::scene::{range_source, Scene};
@@ -61,6 +63,10 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub yaw_deg: f64,
+    /// Write the gait parameters (last 60 s of walking) after every stride as JSON lines on
+    /// the `/gait/parameters` channel to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub gait_out: Option<std::path::PathBuf>,
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub format: Format,
@@ -108,6 +114,8 @@ fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
+    let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
+    let mut gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = Mounting {
         upside_down: args.upside_down,
@@ -185,6 +193,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 reconnected,
             } => {
                 geometry = Some(ScanGeometry::from(parameters));
+                gait.connected(parameters.scan_period_ms())?;
                 if reconnected {
                     pipeline.reset();
                 }
@@ -229,10 +238,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
+                        let stride = gait.frame(frame)?;
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
                         if let Some(v) = view.as_mut() {
                             v.prediction(&recording::prediction_of(frame));
+                        }
+                        if stride.is_some() {
+                            w.gait = stride;
                         }
                         if let Some(r) = &recorder {
                             r.prediction(&recording::prediction_of(frame));
