@@ -8,6 +8,33 @@ fn ltgad() -> Command {
     Command::new(env!("CARGO_BIN_EXE_ltgad"))
 }
 
+/// Sends `sig` (`INT`, `TERM`) to a child.
+fn signal(child: &std::process::Child, sig: &str) {
+    let status = Command::new("kill")
+        .args([format!("-{sig}"), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+/// A simulated walker sensor with `faults` on a free loopback port, given time to listen.
+fn sim_sensor(faults: &[&str]) -> (std::process::Child, String) {
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let sensor = ltgad()
+        .args(["sim", "sensor", "--tcp", &addr, "--scene", "walker"])
+        .args(faults)
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    (sensor, addr)
+}
+
 /// The JSON lines of a run's stdout.
 fn json_lines(stdout: &[u8]) -> Vec<serde_json::Value> {
     String::from_utf8_lossy(stdout)
@@ -92,27 +119,7 @@ fn run_simulate_tracks_legs_and_gait_for_five_seconds() {
 
 #[test]
 fn a_dropped_connection_starts_a_new_segment() {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr = format!("127.0.0.1:{port}");
-    let mut sensor = ltgad()
-        .args([
-            "sim",
-            "sensor",
-            "--tcp",
-            &addr,
-            "--scene",
-            "walker",
-            "--drop-after",
-            "40",
-        ])
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(500));
+    let (mut sensor, addr) = sim_sensor(&["--drop-after", "40"]);
     let out = ltgad()
         .args(["run", "--tcp", &addr, "--scans", "90", "--format", "jsonl"])
         .output()
@@ -196,11 +203,7 @@ fn run_keeps_retrying_an_unreachable_sensor_until_interrupted() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(1500));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    signal(&child, "INT");
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "interrupted cleanly: {stderr}");
@@ -231,19 +234,7 @@ fn run_rejects_two_transports() {
 
 #[test]
 fn a_stalled_sensor_is_reported_and_sigterm_stops_cleanly() {
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr = format!("127.0.0.1:{port}");
-    let mut sensor = ltgad()
-        .args(["sim", "sensor", "--tcp", &addr, "--scene", "walker"])
-        .args(["--stall-after", "30", "--stall-ms", "2500"])
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(Duration::from_millis(500));
+    let (mut sensor, addr) = sim_sensor(&["--stall-after", "30", "--stall-ms", "2500"]);
     let run = ltgad()
         .args(["run", "--tcp", &addr])
         .stdout(Stdio::piped())
@@ -251,11 +242,7 @@ fn a_stalled_sensor_is_reported_and_sigterm_stops_cleanly() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(4000));
-    let status = Command::new("kill")
-        .args(["-TERM", &run.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
+    signal(&run, "TERM");
     let out = run.wait_with_output().unwrap();
     let _ = sensor.kill();
     let _ = sensor.wait();
