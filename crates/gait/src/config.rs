@@ -44,15 +44,7 @@ impl Config {
             ("min_stride_s", self.min_stride_s),
         ];
         // max_ratio is a ratio, checked below.
-        for (field, value) in fields {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(GaitError::BadConfig {
-                    field,
-                    value,
-                    expected: "a positive number of seconds",
-                });
-            }
-        }
+        positive_seconds(&fields)?;
         if !(self.max_ratio.is_finite() && self.max_ratio > 1.0) {
             return Err(GaitError::BadConfig {
                 field: "max_ratio",
@@ -69,6 +61,21 @@ impl Config {
         }
         Ok(())
     }
+}
+
+/// Fails with [`GaitError::BadConfig`] on the first `(field, value)` that is not a positive,
+/// finite number of seconds.
+pub(crate) fn positive_seconds(fields: &[(&'static str, f64)]) -> Result<(), GaitError> {
+    for &(field, value) in fields {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(GaitError::BadConfig {
+                field,
+                value,
+                expected: "a positive number of seconds",
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

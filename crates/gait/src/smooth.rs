@@ -39,15 +39,7 @@ impl ChainConfig {
             ("double_support_s", self.double_support_s),
             ("single_support_s", self.single_support_s),
         ];
-        for (field, value) in fields {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(GaitError::BadConfig {
-                    field,
-                    value,
-                    expected: "a positive number of seconds",
-                });
-            }
-        }
+        crate::config::positive_seconds(&fields)?;
         let row = |mean_s: f64| {
             // A geometric duration with this mean, at least one frame.
             let advance = (self.period_s / mean_s).min(1.0 - 1e-9);

@@ -85,6 +85,12 @@ impl Pipeline {
         &self.models
     }
 
+    /// The models, for batch calls (`Models::gait_logits`, `Models::track_frames`) that use their
+    /// own zero state and leave the live state and the per-frame buffers alone.
+    pub fn models_mut(&mut self) -> &mut Models {
+        &mut self.models
+    }
+
     /// The configuration in use.
     pub fn config(&self) -> &PipelineConfig {
         &self.config

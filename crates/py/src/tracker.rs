@@ -376,7 +376,7 @@ impl Tracker {
     /// Gait logits (F, 4) float32 of a sequence of centres (F, 4) `x_r, y_r, x_l, y_l` (m) from
     /// zero state, on this tracker's gait graph.
     fn gait_logits<'py>(
-        &self,
+        &mut self,
         py: Python<'py>,
         centers: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<Bound<'py, PyAny>> {
@@ -392,9 +392,9 @@ impl Tracker {
             .into_iter()
             .map(|r| [r[0], r[1], r[2], r[3]])
             .collect();
-        let (dir, options, raster) = (&self.dir, &self.options, self.pipeline.models().raster);
+        let models = self.pipeline.models_mut();
         let logits = py
-            .detach(|| Models::load_for(dir, raster, options)?.gait_logits(&c))
+            .detach(|| models.gait_logits(&c))
             .map_err(runtime_error)?;
         let n = logits.len();
         let flat: Vec<f32> = logits.into_iter().flatten().collect();
