@@ -86,7 +86,8 @@ def test_batch_tracking_matches_frame_by_frame(walk):
     assert (batch["segment"] == 0).all() and (batch["gait_code"] >= 1).all()
     np.testing.assert_allclose(batch["probabilities"].sum(1), 1.0, atol=1e-5)
     # The tracker's own gait graph on the same centres gives the same logits (batch, zero state).
-    np.testing.assert_array_equal(tracker.gait_logits(np.ascontiguousarray(batch["decoded"])), batch["gait_logits"])
+    again = tracker.gait_logits(np.ascontiguousarray(batch["decoded"]))
+    np.testing.assert_array_equal(again, batch["gait_logits"])
     ref = Reference()
     logits = np.concatenate(
         [ref.run("gait", batch["decoded"][i : i + 128]) for i in range(0, len(walk), 128)]
