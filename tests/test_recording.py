@@ -34,7 +34,9 @@ TOPICS = {
     "/legs/track": "ltgad.LegTrack",
     "/gait": "ltgad.Gait",
     "/diagnostics": "ltgad.Diagnostics",
+    "/gait/parameters": "ltgad.GaitParameters",
 }
+SCANS = 300  # 8.4 s of the simulated walker: five or more strides
 
 
 def validators() -> dict[str, jsonschema.Draft202012Validator]:
@@ -73,19 +75,21 @@ def messages_until_error(path: Path) -> tuple[list, Exception | None]:
 
 
 @pytest.fixture(scope="module")
-def walk(ltgad_bin, tmp_path_factory) -> tuple[Path, list[str]]:
-    """A 100-scan simulated walk recorded to a file, and the JSON lines the run printed."""
-    path = tmp_path_factory.mktemp("walk") / "walk.mcap"
-    run = record(ltgad_bin, path, "--scans", "100", "--format", "jsonl")
+def walk(ltgad_bin, tmp_path_factory) -> tuple[Path, list[str], list[dict]]:
+    """A simulated walk recorded to a file, the JSON lines the run printed and the per-stride
+    lines of --gait-out."""
+    folder = tmp_path_factory.mktemp("walk")
+    path, strides = folder / "walk.mcap", folder / "strides.jsonl"
+    run = record(ltgad_bin, path, "--scans", str(SCANS), "--format", "jsonl", "--gait-out", str(strides))
     assert run.returncode == 0, run.stderr
     assert f"recording to {path}" in run.stderr
     lines = run.stdout.splitlines()
-    assert len(lines) == 100
-    return path, lines
+    assert len(lines) == SCANS
+    return path, lines, [json.loads(line) for line in strides.read_text().splitlines()]
 
 
 def test_every_message_validates_against_its_schema(walk):
-    path, _ = walk
+    path, _, strides = walk
     checks = validators()
     counts: dict[str, int] = {}
     with open(path, "rb") as f:
@@ -104,8 +108,9 @@ def test_every_message_validates_against_its_schema(walk):
             errors = list(checks[schema.name].iter_errors(payload))
             assert not errors, f"{channel.topic} message at {message.log_time}: {errors[0].message}"
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
-    assert counts["/scan"] == counts["/legs"] == counts["/legs/track"] == counts["/gait"] == 100
+    assert counts["/scan"] == counts["/legs"] == counts["/legs/track"] == counts["/gait"] == SCANS
     assert counts["/tf"] >= 1 and counts["/diagnostics"] >= 2, counts
+    assert counts["/gait/parameters"] == len(strides) >= 4, counts
 
 
 def test_the_schemas_catch_what_they_should():
@@ -121,11 +126,26 @@ def test_the_schemas_catch_what_they_should():
     assert list(checks["ltgad.Gait"].iter_errors({**gait, "gait": {**gait["gait"], "phase": "walking"}}))
     assert list(checks["ltgad.Gait"].iter_errors({**gait, "extra": 1}))
     assert list(checks["ltgad.Gait"].iter_errors({k: v for k, v in gait.items() if k != "segment"}))
+    stat = {"mean": 1.1, "sd": None, "cv_pct": None, "n": 1}
+    check = checks["ltgad.GaitParameters"]
+    counts = dict.fromkeys(["strides", "strides_excluded", "steps", "steps_excluded", "bouts"], 1)
+    symmetry = dict.fromkeys(["step_time_pct", "stance_pct", "swing_pct", "step_length_pct"])
+    stats = {
+        name: stat
+        for name in check.schema["properties"]["parameters"]["required"]
+        if name.endswith(("_s", "_pct", "_m"))
+    }
+    summary = {**counts, **stats, "walking_time_s": 1.1, "cadence_steps_per_min": 109.1, "symmetry": symmetry}
+    params = {"timestamp_ms": 1, "host_time_ns": 2, "segment": 0, "window_s": 60.0, "parameters": summary}
+    assert not list(check.iter_errors(params))
+    assert list(check.iter_errors({**params, "parameters": {**summary, "stride_time_s": {**stat, "n": 0}}}))
+    assert list(check.iter_errors({**params, "parameters": {**summary, "cadence": 100}}))
+    assert list(check.iter_errors({**params, "window_s": 0}))
 
 
 def test_scans_and_predictions_are_what_the_run_saw(walk):
-    path, lines = walk
-    scans, tracks, gaits, metadata = [], [], [], {}
+    path, lines, strides = walk
+    scans, tracks, gaits, parameters, metadata = [], [], [], [], {}
     last_log = 0
     with open(path, "rb") as f:
         reader = make_reader(f)
@@ -140,6 +160,8 @@ def test_scans_and_predictions_are_what_the_run_saw(walk):
                 tracks.append(message.data.decode())
             elif channel.topic == "/gait":
                 gaits.append(message.data.decode())
+            elif channel.topic == "/gait/parameters":
+                parameters.append((message, json.loads(message.data)))
     assert json.loads(metadata["ltgad"]["command_line"])[1:3] == ["run", "--seed"]
     assert metadata["ltgad"]["source"] == "simulated UBG-04LX-F01 seed 5"
     assert metadata["sensor"]["MODL"].startswith("UBG-04LX-F01")
@@ -162,10 +184,20 @@ def test_scans_and_predictions_are_what_the_run_saw(walk):
         legs_end, gait_end = line.index(',"gait":'), line.index(',"latency_us":')
         assert track[len(head) :] == line[len(head) : legs_end] + line[gait_end:]
         assert gait[len(head) :] == line[legs_end:gait_end] + "}"
+    # One parameters message per stride, the --gait-out line without its channel name, logged at
+    # the scan where the stride was committed.
+    host_times = {json.loads(line)["timestamp_ms"]: json.loads(line)["host_time_ns"] for line in lines}
+    for (message, recorded), line in zip(parameters, strides, strict=True):
+        assert line["channel"] == "/gait/parameters"
+        assert recorded == {k: v for k, v in line.items() if k != "channel"}
+        assert message.log_time == host_times[recorded["timestamp_ms"]] == recorded["host_time_ns"]
+        assert message.publish_time == recorded["timestamp_ms"] * 1_000_000
+    counted = [p["parameters"]["strides"] + p["parameters"]["strides_excluded"] for _, p in parameters]
+    assert counted == list(range(1, len(parameters) + 1)), "one more stride per message"
 
 
 def test_chunks_close_at_least_once_a_second(walk):
-    path, _ = walk
+    path, _, _ = walk
     with open(path, "rb") as f:
         summary = make_reader(f).get_summary()
     assert summary.chunk_indexes
@@ -254,11 +286,11 @@ def test_read_mcap_gives_the_recording_as_arrays(walk, tmp_path):
     import ltgad
     import numpy as np
 
-    path, lines = walk
+    path, lines, strides = walk
     rec = ltgad.read_mcap(path)
     assert rec["error"] is None
     scans, predictions = rec["scans"], rec["predictions"]
-    assert scans["ranges_mm"].shape == (100, 682) and scans["ranges_mm"].dtype == np.uint32
+    assert scans["ranges_mm"].shape == (SCANS, 682) and scans["ranges_mm"].dtype == np.uint32
     assert (scans["first_step"] == 44).all() and (scans["cluster"] == 1).all()
     with open(path, "rb") as f:
         recorded = [json.loads(m.data) for _, c, m in make_reader(f).iter_messages(topics=["/scan"])]
@@ -273,7 +305,8 @@ def test_read_mcap_gives_the_recording_as_arrays(walk, tmp_path):
         conf = np.array([p["legs"][side]["confidence"] for p in printed], dtype=np.float32)
         assert (predictions["confidence"][:, k] == conf).all()
     assert (predictions["gait_code"] == [p["gait"]["code"] for p in printed]).all()
-    assert predictions["probabilities"].shape == (100, 4)
+    assert predictions["probabilities"].shape == (SCANS, 4)
+    assert rec["gait_parameters"] == [{k: v for k, v in line.items() if k != "channel"} for line in strides]
     assert rec["metadata"]["sensor"][0]["MODL"].startswith("UBG-04LX-F01")
     assert [e[1] for e in rec["events"]][:1] == ["connected"]
 
@@ -281,7 +314,7 @@ def test_read_mcap_gives_the_recording_as_arrays(walk, tmp_path):
     cut.write_bytes(path.read_bytes()[: path.stat().st_size // 3])
     partial = ltgad.read_mcap(cut)
     assert "truncated" in partial["error"] and "cut.mcap" in partial["error"]
-    assert 0 < len(partial["scans"]["ranges_mm"]) < 100
+    assert 0 < len(partial["scans"]["ranges_mm"]) < SCANS
     with pytest.raises(ltgad.RecordingError, match="truncated"):
         ltgad.read_mcap(cut, strict=True)
     with pytest.raises(ltgad.RecordingError, match="missing.mcap"):
@@ -323,7 +356,8 @@ def test_the_live_view_serves_the_recording_channels_to_a_websocket_client(ltgad
             topic_of = {s["id"]: channels[s["channelId"]]["topic"] for s in subscriptions}
             deadline = time.monotonic() + 15
             wanted = ("/scan", "/legs", "/legs/track", "/gait")
-            while time.monotonic() < deadline and not all(len(got.get(t, [])) >= 20 for t in wanted):
+            done = lambda: all(len(got.get(t, [])) >= 20 for t in wanted) and got.get("/gait/parameters")  # noqa: E731
+            while time.monotonic() < deadline and not done():
                 frame = ws.recv(timeout=10)
                 if isinstance(frame, str):
                     continue
@@ -338,5 +372,9 @@ def test_the_live_view_serves_the_recording_channels_to_a_websocket_client(ltgad
         for _, payload in got[topic]:
             errors = list(checks[TOPICS[topic]].iter_errors(payload))
             assert not errors, f"{topic}: {errors[0].message}"
+    assert got.get("/gait/parameters"), "a stride's parameters within 15 s of walking"
+    for _, payload in got["/gait/parameters"]:
+        assert not list(checks["ltgad.GaitParameters"].iter_errors(payload))
+        assert 60 <= payload["parameters"]["cadence_steps_per_min"] <= 125
     assert len(got["/scan"][0][1]["ranges"]) == 682
     assert got["/legs/track"][0][0] > 1_700_000_000_000_000_000, "log time is the host's receive time"

@@ -1,9 +1,10 @@
-//! Gait parameters in `ltgad run`: the live analysis of the gait crate fed with every frame, its
-//! numbers in the status line and, with `--gait-out FILE`, one JSON line per stride on the
-//! `/gait/parameters` channel.
+//! Gait parameters in `ltgad run` and `ltgad replay`: the live analysis of the gait crate fed with
+//! every frame, its numbers in the status line and one `/gait/parameters` message per stride (in
+//! the recording, on the live view and, with `--gait-out FILE`, as JSON lines).
 
 use anyhow::{Context, Result};
 use gait::{ChainConfig, Config, LiveGait, Summary};
+use record::{GaitParameters, Topic};
 use serde::Serialize;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -13,17 +14,13 @@ use std::path::{Path, PathBuf};
 pub const LAG_FRAMES: usize = 8;
 /// Seconds of walking the live parameters summarise.
 pub const WINDOW_S: f64 = 60.0;
-/// The channel the per-stride parameters are written on.
-pub const CHANNEL: &str = "/gait/parameters";
 
-/// One line of `--gait-out`.
+/// One line of `--gait-out`: the channel's name and its message.
 #[derive(Serialize)]
-struct Message<'a> {
+struct Line<'a> {
     channel: &'static str,
-    timestamp_ms: u64,
-    segment: u64,
-    window_s: f64,
-    parameters: &'a Summary,
+    #[serde(flatten)]
+    message: &'a GaitParameters,
 }
 
 /// The live analysis and where its numbers go.
@@ -72,8 +69,9 @@ impl GaitChannel {
         Ok(())
     }
 
-    /// Adds one frame; returns the parameters when a stride has just completed.
-    pub fn frame(&mut self, frame: &infer::Frame) -> Result<Option<Summary>> {
+    /// Adds one frame; returns the `/gait/parameters` message when a stride has just completed
+    /// (after writing it to `--gait-out`).
+    pub fn frame(&mut self, frame: &infer::Frame) -> Result<Option<GaitParameters>> {
         let Some(live) = self.live.as_mut() else {
             return Ok(None);
         };
@@ -93,20 +91,24 @@ impl GaitChannel {
         else {
             return Ok(None);
         };
+        let message = GaitParameters {
+            timestamp_ms: frame.timestamp_ms,
+            host_time_ns: frame.host_time_ns,
+            segment: frame.segment,
+            window_s: WINDOW_S,
+            parameters: summary,
+        };
         if let Some((path, out)) = self.out.as_mut() {
-            let message = Message {
-                channel: CHANNEL,
-                timestamp_ms: frame.timestamp_ms,
-                segment: frame.segment,
-                window_s: WINDOW_S,
-                parameters: &summary,
+            let line = Line {
+                channel: Topic::GaitParameters.name(),
+                message: &message,
             };
-            serde_json::to_writer(&mut *out, &message)?;
+            serde_json::to_writer(&mut *out, &line)?;
             out.write_all(b"\n")
                 .and_then(|()| out.flush())
                 .with_context(|| format!("writing {}", path.display()))?;
         }
-        Ok(Some(summary))
+        Ok(Some(message))
     }
 }
 

@@ -325,3 +325,32 @@ fn import_export_round_trip_and_replay_of_an_ltgad_recording() {
         "only {near} of 200 predicted right legs within 10 cm"
     );
 }
+
+#[test]
+fn a_recorded_run_has_its_strides_gait_parameters_and_replay_reproduces_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("walk.mcap");
+    let live = dir.path().join("strides.jsonl");
+    let out = ltgad()
+        .args(["run", "--simulate", "--scans", "300", "--seed", "4"])
+        .args(["--format", "jsonl", "--record"])
+        .arg(&path)
+        .arg("--gait-out")
+        .arg(&live)
+        .output()
+        .unwrap();
+    ok(&out);
+    let strides = std::fs::read_to_string(&live).unwrap().lines().count();
+    assert!(strides >= 4, "{strides} strides in 300 scans");
+    let i = info(&path);
+    assert_eq!(i["gait_parameters"], strides as u64, "{i}");
+    assert!(
+        (60.0..=125.0).contains(&i["last_cadence_steps_per_min"].as_f64().unwrap()),
+        "{i}"
+    );
+    let out = ltgad().arg("replay").arg(&path).output().unwrap();
+    let stderr = ok(&out);
+    let want = format!("{strides} of {strides} recorded gait parameters reproduced exactly");
+    assert!(stderr.contains(&want), "{stderr}");
+    assert!(!stderr.contains("first difference"), "{stderr}");
+}

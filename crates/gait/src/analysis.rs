@@ -9,7 +9,7 @@ use crate::stats::{symmetry_index, Stat};
 use crate::steps::{events, steps, Event, Exclusion, Foot, Step};
 use crate::strides::{strides, Stride};
 use crate::{Config, GaitError};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a walking bout ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -39,7 +39,7 @@ pub struct Bout {
 }
 
 /// Left/right symmetry indices, % (see [`symmetry_index`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Symmetry {
     /// Of the mean left and right step times.
     pub step_time_pct: Option<f64>,
@@ -52,7 +52,7 @@ pub struct Symmetry {
 }
 
 /// The summary of a walk.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Included strides.
     pub strides: usize,

@@ -1,5 +1,5 @@
 //! The live view: the channels of a recording (`/scan`, `/tf`, `/legs`, `/legs/track`, `/gait`,
-//! `/diagnostics`, same schemas, same JSON, from [`record::Encoder`]) published on a Foxglove
+//! `/diagnostics`, `/gait/parameters`, same schemas, same JSON, from [`record::Encoder`]) published on a Foxglove
 //! WebSocket server (the `foxglove` SDK's), so Foxglove or Lichtblick can watch a walk as it
 //! happens. It listens on loopback (`127.0.0.1:8765`) unless told otherwise.
 //!
@@ -17,7 +17,7 @@
 use foxglove::{ChannelBuilder, Context, PartialMetadata, RawChannel, Schema, WebSocketServer};
 use geom::{Mounting, ScanGeometry};
 use record::channels::{MESSAGE_ENCODING, SCHEMA_ENCODING};
-use record::{Diagnostics, Encoder, Prediction, Topic};
+use record::{Diagnostics, Encoder, GaitParameters, Prediction, Topic};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -155,6 +155,16 @@ impl LiveView {
         }
         if let Some(c) = self.watched(Topic::Gait).cloned() {
             c.log_with_meta(self.encoder.gait(p), log);
+        }
+    }
+
+    /// Publishes a stride's gait parameters on `/gait/parameters`.
+    pub fn gait_parameters(&mut self, g: &GaitParameters) {
+        if let Some(c) = self.watched(Topic::GaitParameters).cloned() {
+            c.log_with_meta(
+                self.encoder.gait_parameters(g),
+                PartialMetadata::with_log_time(g.host_time_ns),
+            );
         }
     }
 

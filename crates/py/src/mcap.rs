@@ -5,7 +5,9 @@ use crate::errors::RecordingError;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use record::{DiagnosticEvent, Entry, Prediction, Reader, RecordError, RecordedScan};
+use record::{
+    DiagnosticEvent, Entry, GaitParameters, Prediction, Reader, RecordError, RecordedScan,
+};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -16,6 +18,7 @@ struct Contents {
     predictions: Vec<Prediction>,
     metadata: Vec<(String, BTreeMap<String, String>)>,
     events: Vec<(u64, DiagnosticEvent, String)>,
+    gait_parameters: Vec<GaitParameters>,
     error: Option<RecordError>,
 }
 
@@ -26,6 +29,7 @@ fn read(path: &PathBuf) -> Result<Contents, RecordError> {
             Ok(Entry::Scan(s)) => c.scans.push(s),
             Ok(Entry::Prediction(p)) => c.predictions.push(p),
             Ok(Entry::Metadata { name, fields }) => c.metadata.push((name, fields)),
+            Ok(Entry::GaitParameters(g)) => c.gait_parameters.push(*g),
             Ok(Entry::Diagnostics(d)) if d.event != DiagnosticEvent::Periodic => {
                 c.events.push((d.host_time_ns, d.event, d.detail))
             }
@@ -49,7 +53,8 @@ fn event_name(e: DiagnosticEvent) -> &'static str {
     }
 }
 
-/// Reads an MCAP recording: scans, predictions, metadata and link events as numpy arrays.
+/// Reads an MCAP recording: scans, predictions, metadata and link events as numpy arrays, and
+/// the per-stride gait parameters as dicts.
 ///
 /// A truncated or damaged file gives what was readable before the problem, with the problem in
 /// `error` (None for a complete file); with `strict=True` it raises `RecordingError` instead.
@@ -157,11 +162,20 @@ fn read_mcap<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Boun
     for (time, event, detail) in &c.events {
         events.append((*time, event_name(*event), detail))?;
     }
+    // The per-stride messages as the dicts their JSON reads as (the schema's nesting).
+    let loads = py.import("json")?.getattr("loads")?;
+    let gait_parameters = PyList::empty(py);
+    for g in &c.gait_parameters {
+        let text = serde_json::to_string(g)
+            .map_err(|e| RecordingError::new_err(format!("gait parameters: {e}")))?;
+        gait_parameters.append(loads.call1((text,))?)?;
+    }
     let out = PyDict::new(py);
     out.set_item("scans", scans)?;
     out.set_item("predictions", predictions)?;
     out.set_item("metadata", metadata)?;
     out.set_item("events", events)?;
+    out.set_item("gait_parameters", gait_parameters)?;
     out.set_item("error", c.error.map(|e| e.to_string()))?;
     Ok(out)
 }

@@ -64,6 +64,7 @@ fn main() {
         let options = SinkOptions {
             compression_level: level,
             sync: false,
+            ..SinkOptions::default()
         };
         let mut sink = McapSink::create(&path, &run, 0, &options).unwrap();
         sink.sensor(&params, &Version::default(), None).unwrap();

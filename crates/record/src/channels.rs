@@ -30,17 +30,20 @@ pub enum Topic {
     Gait,
     /// `/diagnostics`: `ltgad.Diagnostics`.
     Diagnostics,
+    /// `/gait/parameters`: `ltgad.GaitParameters`, one per completed stride.
+    GaitParameters,
 }
 
 impl Topic {
     /// Every channel, in the order they are registered in a file.
-    pub const ALL: [Topic; 6] = [
+    pub const ALL: [Topic; 7] = [
         Topic::Scan,
         Topic::Transform,
         Topic::Legs,
         Topic::Track,
         Topic::Gait,
         Topic::Diagnostics,
+        Topic::GaitParameters,
     ];
 
     /// The topic name.
@@ -52,6 +55,7 @@ impl Topic {
             Topic::Track => "/legs/track",
             Topic::Gait => "/gait",
             Topic::Diagnostics => "/diagnostics",
+            Topic::GaitParameters => "/gait/parameters",
         }
     }
 
@@ -69,6 +73,7 @@ impl Topic {
             Topic::Track => "ltgad.LegTrack",
             Topic::Gait => "ltgad.Gait",
             Topic::Diagnostics => "ltgad.Diagnostics",
+            Topic::GaitParameters => "ltgad.GaitParameters",
         }
     }
 
@@ -81,6 +86,7 @@ impl Topic {
             Topic::Track => include_str!("../schemas/ltgad.LegTrack.json"),
             Topic::Gait => include_str!("../schemas/ltgad.Gait.json"),
             Topic::Diagnostics => include_str!("../schemas/ltgad.Diagnostics.json"),
+            Topic::GaitParameters => include_str!("../schemas/ltgad.GaitParameters.json"),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! the file writer and for anything else that publishes the same channels (the live view).
 
 use crate::foxglove::{FrameTransform, LaserScanOut, LegScene};
+use crate::parameters::GaitParameters;
 use crate::prediction::{Diagnostics, Prediction};
 use geom::{Mounting, ScanGeometry};
 use serde::Serialize;
@@ -72,5 +73,10 @@ impl Encoder {
     /// `/diagnostics`.
     pub fn diagnostics(&mut self, d: &Diagnostics) -> &[u8] {
         self.json(d)
+    }
+
+    /// `/gait/parameters`.
+    pub fn gait_parameters(&mut self, g: &GaitParameters) -> &[u8] {
+        self.json(g)
     }
 }

@@ -11,6 +11,7 @@
 //! | `/legs/track` | `ltgad.LegTrack` | positions, velocities, confidences, occlusion, segment, latency |
 //! | `/gait` | `ltgad.Gait` | phase, code and the four probabilities |
 //! | `/diagnostics` | `ltgad.Diagnostics` | driver counters, link events, latency percentiles |
+//! | `/gait/parameters` | `ltgad.GaitParameters` | cadence, step/stride times, phase percentages, step length/width, speed, symmetry and variability of the last minute of walking, after every stride |
 //!
 //! Metadata records: `ltgad` (version, command line, mounting, configuration), `sensor` (`PP`,
 //! `VV` and `II` fields) and `models` (the model spec). Log times are host receive times, never
@@ -64,6 +65,7 @@ mod error;
 pub mod foxglove;
 pub mod metadata;
 mod naming;
+pub mod parameters;
 pub mod prediction;
 mod reader;
 mod recorder;
@@ -74,6 +76,7 @@ pub use encode::Encoder;
 pub use error::RecordError;
 pub use metadata::RunInfo;
 pub use naming::file_name_for;
+pub use parameters::GaitParameters;
 pub use prediction::{DiagnosticEvent, Diagnostics, Gait, Latency, Leg, Legs, Prediction};
 pub use reader::{Entry, Reader, RecordedScan};
 pub use recorder::{Destination, Recorder, RecorderOptions, State, Status};

@@ -11,6 +11,7 @@ use crate::channels::Topic;
 use crate::error::{describe, RecordError};
 use crate::foxglove::{FrameTransform, LaserScan};
 use crate::metadata::{parse_parameters, SENSOR};
+use crate::parameters::GaitParameters;
 use crate::prediction::{Diagnostics, GaitMessage, Prediction, TrackMessage};
 use geom::ScanGeometry;
 use mcap::records::Record;
@@ -83,6 +84,8 @@ pub enum Entry {
     Prediction(Prediction),
     /// A `/diagnostics` message.
     Diagnostics(Diagnostics),
+    /// A `/gait/parameters` message.
+    GaitParameters(Box<GaitParameters>),
     /// A `/tf` message.
     Transform(FrameTransform),
     /// Any other message (`/legs`, or a channel of another tool), with its log time.
@@ -310,6 +313,9 @@ impl Reader {
             Topic::Diagnostics => Some(Entry::Diagnostics(
                 serde_json::from_slice(data).map_err(|e| parse(self, e))?,
             )),
+            Topic::GaitParameters => Some(Entry::GaitParameters(Box::new(
+                serde_json::from_slice(data).map_err(|e| parse(self, e))?,
+            ))),
             Topic::Track => {
                 self.track = Some(serde_json::from_slice(data).map_err(|e| parse(self, e))?);
                 None

@@ -9,6 +9,7 @@
 use crate::error::RecordError;
 use crate::metadata::RunInfo;
 use crate::naming::file_name_for;
+use crate::parameters::GaitParameters;
 use crate::prediction::{Counters, DiagnosticEvent, Diagnostics, Latency, Prediction};
 use crate::sink::{McapSink, SinkOptions};
 use scip::{Info, Parameters, Scan, Version};
@@ -107,6 +108,7 @@ enum Command {
     Counters(Arc<scip::Counters>),
     Scan(ScanData),
     Prediction(Box<Prediction>),
+    GaitParameters(Box<GaitParameters>),
     Event(DiagnosticEvent, String, u64),
     Finish,
 }
@@ -247,6 +249,11 @@ impl Recorder {
     /// Queues a prediction for `/legs`, `/legs/track` and `/gait`.
     pub fn prediction(&self, prediction: &Prediction) {
         self.send(Command::Prediction(Box::new(*prediction)));
+    }
+
+    /// Queues the gait parameters of a completed stride for `/gait/parameters`.
+    pub fn gait_parameters(&self, parameters: &GaitParameters) {
+        self.send(Command::GaitParameters(Box::new(*parameters)));
     }
 
     /// Queues a `/diagnostics` message about a link event, stamped now.
@@ -470,6 +477,7 @@ impl Worker {
                 self.latencies.push(p.latency_us);
                 sink.prediction(&p)?;
             }
+            Command::GaitParameters(g) => sink.gait_parameters(&g)?,
             Command::Event(event, detail, host) => self.report(event, detail, host)?,
             Command::Finish => {}
         }

@@ -6,6 +6,7 @@ use crate::encode::Encoder;
 use crate::error::RecordError;
 use crate::metadata::{sensor_fields, RunInfo, MODELS, RUN, SENSOR};
 use crate::naming::rfc3339;
+use crate::parameters::GaitParameters;
 use crate::prediction::{Diagnostics, Prediction};
 use geom::{Mounting, ScanGeometry};
 use mcap::records::{MessageHeader, Metadata};
@@ -28,6 +29,11 @@ pub struct SinkOptions {
     /// `fdatasync` the file at every [`McapSink::flush`] (default true), so a power loss keeps
     /// what was flushed, not only a killed process.
     pub sync: bool,
+    /// Longest stretch of log time in one chunk (default 1 s): a message that would make the
+    /// open chunk span more is preceded by a [`McapSink::flush`]. With the recorder's
+    /// once-a-second flushes by the clock this bounds what a crash loses even when the writer
+    /// runs behind (a busy machine, a slow disk), and every chunk a viewer seeks to is short.
+    pub max_chunk_span: std::time::Duration,
 }
 
 impl Default for SinkOptions {
@@ -35,6 +41,7 @@ impl Default for SinkOptions {
         SinkOptions {
             compression_level: 18,
             sync: true,
+            max_chunk_span: std::time::Duration::from_secs(1),
         }
     }
 }
@@ -85,6 +92,8 @@ struct Output {
     sequence: u32,
     last_log_time: u64,
     first_log_time: Option<u64>,
+    /// Log time of the first message of the open chunk.
+    chunk_log_time: Option<u64>,
     messages: u64,
 }
 
@@ -111,6 +120,7 @@ impl Output {
         self.sequence = self.sequence.wrapping_add(1);
         self.last_log_time = log_time;
         self.first_log_time.get_or_insert(log_time);
+        self.chunk_log_time.get_or_insert(log_time);
         self.messages += 1;
         Ok(())
     }
@@ -123,6 +133,7 @@ pub struct McapSink {
     geometry: Option<ScanGeometry>,
     mounting: Mounting,
     transform_due: bool,
+    max_chunk_span_ns: u64,
     encoder: Encoder,
 }
 
@@ -177,11 +188,13 @@ impl McapSink {
                 sequence: 0,
                 last_log_time: 0,
                 first_log_time: None,
+                chunk_log_time: None,
                 messages: 0,
             },
             geometry: None,
             mounting: run.mounting,
             transform_due: true,
+            max_chunk_span_ns: options.max_chunk_span.as_nanos().min(u128::from(u64::MAX)) as u64,
             encoder: Encoder::new(),
         };
         sink.metadata(RUN, run.fields(&rfc3339(started_ns)))?;
@@ -256,7 +269,7 @@ impl McapSink {
             path: self.out.path.clone(),
             reason: "a scan before the sensor's parameters (call sensor() first)".into(),
         })?;
-        self.transform_if_due(host_time_ns, sensor_time_ms)?;
+        self.start_chunk_if_due(host_time_ns, sensor_time_ms)?;
         let data = self.encoder.scan(
             &geometry,
             sensor_time_ms,
@@ -273,7 +286,7 @@ impl McapSink {
     /// scan's host time.
     pub fn prediction(&mut self, p: &Prediction) -> Result<(), RecordError> {
         let (host, sensor) = (p.host_time_ns, p.timestamp_ms);
-        self.transform_if_due(host, sensor)?;
+        self.start_chunk_if_due(host, sensor)?;
         self.out
             .put(Topic::Legs, host, sensor, self.encoder.scene(p))?;
         self.out
@@ -282,10 +295,18 @@ impl McapSink {
             .put(Topic::Gait, host, sensor, self.encoder.gait(p))
     }
 
+    /// Writes one `/gait/parameters` message, logged at its scan's host time.
+    pub fn gait_parameters(&mut self, g: &GaitParameters) -> Result<(), RecordError> {
+        let (host, sensor) = (g.host_time_ns, g.timestamp_ms);
+        self.start_chunk_if_due(host, sensor)?;
+        let data = self.encoder.gait_parameters(g);
+        self.out.put(Topic::GaitParameters, host, sensor, data)
+    }
+
     /// Writes one `/diagnostics` message, logged at its host time.
     pub fn diagnostics(&mut self, d: &Diagnostics) -> Result<(), RecordError> {
         let (host, sensor) = (d.host_time_ns, d.timestamp_ms);
-        self.transform_if_due(host, sensor)?;
+        self.start_chunk_if_due(host, sensor)?;
         let data = self.encoder.diagnostics(d);
         self.out.put(Topic::Diagnostics, host, sensor, data)
     }
@@ -299,6 +320,7 @@ impl McapSink {
             .flush()
             .map_err(|e| RecordError::write(&self.out.path, e))?;
         self.transform_due = true;
+        self.out.chunk_log_time = None;
         Ok(())
     }
 
@@ -313,12 +335,21 @@ impl McapSink {
         Ok(durable.position)
     }
 
-    /// The `/tf` transform, first in every chunk.
-    fn transform_if_due(
+    /// Closes the open chunk if a message logged at `host_time_ns` would make it span more
+    /// than [`SinkOptions::max_chunk_span`]; then the `/tf` transform, first in every chunk.
+    fn start_chunk_if_due(
         &mut self,
         host_time_ns: u64,
         sensor_time_ms: u64,
     ) -> Result<(), RecordError> {
+        let log_time = host_time_ns.max(self.out.last_log_time);
+        if self
+            .out
+            .chunk_log_time
+            .is_some_and(|first| log_time.saturating_sub(first) > self.max_chunk_span_ns)
+        {
+            self.flush()?;
+        }
         if !self.transform_due {
             return Ok(());
         }

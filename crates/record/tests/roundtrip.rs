@@ -35,6 +35,53 @@ fn read_all(path: &std::path::Path) -> Vec<Entry> {
         .collect()
 }
 
+/// Made-up parameters of stride `k` (all fields set, so each one is compared).
+fn gait_parameters(p: &record::Prediction, k: usize) -> record::GaitParameters {
+    let stat = |mean: f64, sd: f64| gait::Stat {
+        mean,
+        sd: Some(sd),
+        cv_pct: Some(100.0 * sd / mean),
+        n: k + 1,
+    };
+    let t = 1.2 + 0.1 * k as f64;
+    let summary = gait::Summary {
+        strides: k + 1,
+        strides_excluded: k % 2,
+        steps: 2 * k + 2,
+        steps_excluded: 1,
+        bouts: 1,
+        walking_time_s: t * (k + 1) as f64,
+        cadence_steps_per_min: Some(120.0 / t),
+        stride_time_s: Some(stat(t, 0.05)),
+        step_time_s: Some(stat(t / 2.0, 0.03)),
+        step_time_left_s: Some(stat(t / 2.0 + 0.01, 0.02)),
+        step_time_right_s: Some(stat(t / 2.0 - 0.01, 0.02)),
+        double_support_pct: Some(stat(24.5, 2.0)),
+        stance_left_pct: Some(stat(62.0, 1.5)),
+        stance_right_pct: Some(stat(61.0, 1.5)),
+        swing_left_pct: Some(stat(38.0, 1.5)),
+        swing_right_pct: Some(stat(39.0, 1.5)),
+        step_length_m: Some(stat(0.31, 0.04)),
+        step_length_left_m: Some(stat(0.32, 0.04)),
+        step_length_right_m: None,
+        step_width_m: Some(stat(0.12, 0.01)),
+        speed_m_per_s: Some(stat(0.52, 0.05)),
+        symmetry: gait::Symmetry {
+            step_time_pct: Some(3.3),
+            stance_pct: Some(1.6),
+            swing_pct: None,
+            step_length_pct: None,
+        },
+    };
+    record::GaitParameters {
+        timestamp_ms: p.timestamp_ms,
+        host_time_ns: p.host_time_ns,
+        segment: p.segment,
+        window_s: 60.0,
+        parameters: summary,
+    }
+}
+
 #[test]
 fn everything_written_reads_back() {
     let dir = tempfile::tempdir().unwrap();
@@ -70,10 +117,17 @@ fn everything_written_reads_back() {
         "connected to UBG-04LX-F01",
         before,
     );
-    for f in &frames {
+    // A stride's parameters after every 48th scan, stamped with that scan.
+    let mut strides = Vec::new();
+    for (i, f) in frames.iter().enumerate() {
         counters.add(Counter::Scans);
         recorder.scan(&f.scan);
         recorder.prediction(&f.prediction);
+        if i % 48 == 47 {
+            let g = gait_parameters(&f.prediction, strides.len());
+            recorder.gait_parameters(&g);
+            strides.push(g);
+        }
     }
     let status = recorder.finish().unwrap();
     assert_eq!(status.state, State::Finished);
@@ -153,6 +207,16 @@ fn everything_written_reads_back() {
         assert_eq!(line(got), line(&f.prediction));
     }
 
+    let recorded: Vec<_> = entries
+        .iter()
+        .filter_map(|e| match e {
+            Entry::GaitParameters(g) => Some(**g),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(recorded, strides);
+    assert_eq!(recorded[1].parameters.stride_time_s.unwrap().sd, Some(0.05));
+
     let diagnostics: Vec<_> = entries
         .iter()
         .filter_map(|e| match e {
@@ -181,6 +245,7 @@ fn everything_written_reads_back() {
             Entry::Scan(s) => Some(s.host_time_ns),
             Entry::Other { log_time, .. } => Some(log_time),
             Entry::Diagnostics(d) => Some(d.host_time_ns),
+            Entry::GaitParameters(g) => Some(g.host_time_ns),
             _ => None,
         })
     {
@@ -250,4 +315,60 @@ fn a_directory_gets_one_file_per_split_each_complete() {
         total += scans;
     }
     assert_eq!(total, 100);
+}
+
+#[test]
+fn a_writer_that_never_flushes_still_closes_a_chunk_every_second_of_log_time() {
+    // The sink alone, no clock-driven flushes: as if the writer thread ran 5 s behind.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("late.mcap");
+    let options = record::SinkOptions {
+        sync: false,
+        ..record::SinkOptions::default()
+    };
+    let mut sink = record::McapSink::create(&path, &run_info(), 0, &options).unwrap();
+    sink.sensor(&Model::Ubg04lxF01.parameters(), &Version::default(), None)
+        .unwrap();
+    let frames = common::walk(200, 40.0, 0.0, 5);
+    for f in &frames {
+        let s = &f.scan;
+        let (first, cluster) = (u32::from(s.range.start), u32::from(s.range.cluster));
+        sink.scan(
+            s.sensor_time_ms,
+            s.host_time_ns,
+            first,
+            cluster,
+            &s.ranges,
+            &s.intensities,
+        )
+        .unwrap();
+        sink.prediction(&f.prediction).unwrap();
+    }
+    sink.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    // 200 scans 25 ms apart span 4.975 s: five chunks of at most 1 s each (besides the one of
+    // the schema and channel records, which holds no message).
+    let spans: Vec<u64> = summary
+        .chunk_indexes
+        .iter()
+        .filter(|c| !c.message_index_offsets.is_empty())
+        .map(|c| c.message_end_time - c.message_start_time)
+        .collect();
+    assert_eq!(spans.len(), 5, "{spans:?}");
+    assert!(spans.iter().all(|&s| s <= 1_000_000_000), "{spans:?}");
+    // Every chunk starts with the transform, so each one alone places the scans.
+    let entries = read_all(&path);
+    let transforms = entries
+        .iter()
+        .filter(|e| matches!(e, Entry::Transform(_)))
+        .count();
+    assert_eq!(transforms, 5);
+    assert_eq!(
+        entries
+            .iter()
+            .filter(|e| matches!(e, Entry::Scan(_)))
+            .count(),
+        200
+    );
 }

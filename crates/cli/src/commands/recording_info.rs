@@ -42,6 +42,10 @@ pub struct Info {
     pub predictions: u64,
     /// Tracking segments among the predictions.
     pub segments: u64,
+    /// `/gait/parameters` messages (one per stride the live analysis completed).
+    pub gait_parameters: u64,
+    /// Cadence of the last of them, steps/min.
+    pub last_cadence_steps_per_min: Option<f64>,
     /// `MODL` and `SERI` of the sensor record.
     pub sensor: String,
     /// The model graphs and the start of their SHA-256 (from the spec).
@@ -89,6 +93,10 @@ pub fn inspect(file: &Path) -> anyhow::Result<Info> {
                     info.segments += 1;
                     last_segment = Some(p.segment);
                 }
+            }
+            Ok(Entry::GaitParameters(g)) => {
+                info.gait_parameters += 1;
+                info.last_cadence_steps_per_min = g.parameters.cadence_steps_per_min;
             }
             Ok(Entry::Diagnostics(d)) => {
                 if matches!(
@@ -174,6 +182,13 @@ fn print_text(i: &Info) {
         i.duration_s, i.scans, i.scan_period_ms, i.gaps, i.longest_gap_ms, i.discontinuities
     );
     println!("  predictions {} in {} segments", i.predictions, i.segments);
+    let cadence = i.last_cadence_steps_per_min.map_or(String::new(), |c| {
+        format!(", last cadence {c:.1} steps/min")
+    });
+    println!(
+        "  strides     {} gait parameter updates{cadence}",
+        i.gait_parameters
+    );
     println!("  sensor      {}", or_none(&i.sensor));
     println!("  models      {}", or_none(&i.models));
     println!(

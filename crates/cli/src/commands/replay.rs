@@ -2,16 +2,20 @@
 //! resetting it where the live run did (the recorded discontinuities and reconnects), and prints
 //! or records what it predicts. With the models of the recording it reproduces the recorded
 //! predictions exactly (the JSON, but for `latency_us`, which measures this run); the summary says
-//! how many did. A truncated file is replayed up to where it is readable. With `--foxglove` the
+//! how many did, and the same for the recorded `/gait/parameters`. A truncated file is replayed up to where it is readable. With `--foxglove` the
 //! replay is also served live (at `--speed 1`, as it happened).
 
+use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::status;
 use anyhow::Context;
 use geom::ScanGeometry;
 use infer::{Pipeline, PipelineConfig, ScanInput};
-use record::{metadata, DiagnosticEvent, Entry, Prediction, Reader, RecordError, RecorderOptions};
+use record::{
+    metadata, DiagnosticEvent, Entry, GaitParameters, Prediction, Reader, RecordError,
+    RecorderOptions,
+};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -60,6 +64,8 @@ impl std::str::FromStr for Speed {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
+    let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
+    let mut gait = GaitChannel::new(class_weights, None)?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mut reader = Reader::open(&args.file)?;
     // The run record comes first: it says how the laser was mounted.
@@ -105,6 +111,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut replay = Replay::default();
     let mut geometry: Option<ScanGeometry> = None;
     let mut last_frame: Option<Prediction> = None;
+    let mut last_stride: Option<GaitParameters> = None;
     let started = Instant::now();
     let mut first_host: Option<u64> = None;
     let mut next_status_ns = 0;
@@ -122,6 +129,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let parameters = metadata::parse_parameters(&fields)
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
                 geometry = Some(ScanGeometry::from(&parameters));
+                gait.connected(parameters.scan_period_ms())?;
                 if let Some(v) = view.as_mut() {
                     v.sensor(&parameters);
                 }
@@ -186,11 +194,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         let prediction = recording::prediction_of(frame);
+                        let stride = gait.frame(frame)?;
                         if let Some(v) = view.as_mut() {
                             v.prediction(&prediction);
+                            if let Some(g) = &stride {
+                                v.gait_parameters(g);
+                            }
                         }
                         if let Some(r) = &recorder {
                             r.prediction(&prediction);
+                            if let Some(g) = &stride {
+                                r.gait_parameters(g);
+                            }
+                        }
+                        if let Some(g) = &stride {
+                            window.lock().expect("status window").gait = Some(g.parameters);
                         }
                         out.frame(frame)?;
                         if args.format == crate::commands::run::Format::Text {
@@ -202,6 +220,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                             }
                         }
                         last_frame = Some(prediction);
+                        last_stride = stride;
                     }
                     Err(err) => {
                         replay.rejected += 1;
@@ -209,10 +228,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                             eprintln!("scan skipped: {err}");
                         }
                         last_frame = None;
+                        last_stride = None;
                     }
                 }
             }
-            Entry::Prediction(recorded) => replay.compare(&recorded, last_frame.as_ref()),
+            Entry::Prediction(recorded) => {
+                replay
+                    .predictions
+                    .compare(&recorded, last_frame.as_ref(), |p| Prediction {
+                        latency_us: 0,
+                        ..*p
+                    })
+            }
+            Entry::GaitParameters(recorded) => {
+                replay
+                    .strides
+                    .compare(&*recorded, last_stride.as_ref(), |g| *g)
+            }
             _ => {}
         }
     }
@@ -236,21 +268,29 @@ struct Replay {
     scans: u64,
     rejected: u64,
     resets: u64,
+    predictions: Agreement,
+    strides: Agreement,
+}
+
+/// How many recorded messages of one kind the replay reproduced, and the first that it did not.
+#[derive(Debug, Default)]
+struct Agreement {
     recorded: u64,
     reproduced: u64,
     first_difference: Option<(String, String)>,
 }
 
-impl Replay {
-    /// Compares a recorded prediction with the replayed one of the same scan (`latency_us` aside).
-    fn compare(&mut self, recorded: &Prediction, replayed: Option<&Prediction>) {
+impl Agreement {
+    /// Compares a recorded message with the replayed one of the same scan, both as JSON after
+    /// `comparable` (which clears what measures the run, such as the latency).
+    fn compare<T: serde::Serialize>(
+        &mut self,
+        recorded: &T,
+        replayed: Option<&T>,
+        comparable: impl Fn(&T) -> T,
+    ) {
         self.recorded += 1;
-        let text = |p: &Prediction| {
-            serde_json::to_string(&Prediction {
-                latency_us: 0,
-                ..*p
-            })
-        };
+        let text = |m: &T| serde_json::to_string(&comparable(m));
         let (want, got) = (text(recorded), replayed.map(text));
         match (want, got) {
             (Ok(want), Some(Ok(got))) if want == got => self.reproduced += 1,
@@ -262,23 +302,37 @@ impl Replay {
         }
     }
 
+    /// "; N of M recorded WHAT reproduced exactly NOTE" and the first difference, if any were
+    /// recorded.
+    fn describe(&self, what: &str, note: &str) -> (String, String) {
+        if self.recorded == 0 {
+            return (String::new(), String::new());
+        }
+        let counts = format!(
+            "; {} of {} recorded {what} reproduced exactly{note}",
+            self.reproduced, self.recorded
+        );
+        let difference = match &self.first_difference {
+            Some((want, got)) => {
+                format!("\nfirst difference in the {what}:\n  recorded {want}\n  replayed {got}")
+            }
+            None => String::new(),
+        };
+        (counts, difference)
+    }
+}
+
+impl Replay {
     fn summary(&self, file: &std::path::Path) -> String {
-        let mut s = format!(
-            "replayed {} scans of {} ({} resets, {} skipped)",
+        let (predictions, first_prediction) =
+            self.predictions.describe("predictions", " (latency aside)");
+        let (strides, first_stride) = self.strides.describe("gait parameters", "");
+        format!(
+            "replayed {} scans of {} ({} resets, {} skipped){predictions}{strides}{first_prediction}{first_stride}",
             self.scans,
             file.display(),
             self.resets,
             self.rejected
-        );
-        if self.recorded > 0 {
-            s += &format!(
-                "; {} of {} recorded predictions reproduced exactly (latency aside)",
-                self.reproduced, self.recorded
-            );
-        }
-        if let Some((want, got)) = &self.first_difference {
-            s += &format!("\nfirst difference:\n  recorded {want}\n  replayed {got}");
-        }
-        s
+        )
     }
 }

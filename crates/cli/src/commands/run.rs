@@ -1,7 +1,7 @@
 //! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or,
 //! with `--simulate` or no sensor named, from a built-in simulated sensor watching a simulated
 //! user walk), runs every scan through the inference pipeline (legs, velocities, occlusion, gait
-//! phase), analyses the gait per stride (status line, `--gait-out`), and reports a status line
+//! phase), analyses the gait per stride (status line, `/gait/parameters`), and reports a status line
 //! per second or one JSON object per scan. Survives unplugged
 //! cables and stalls (the driver's supervisor reconnects); every gap resets the recurrent state
 //! and starts a new segment.
@@ -63,8 +63,9 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub yaw_deg: f64,
-    /// Write the gait parameters (last 60 s of walking) after every stride as JSON lines on
-    /// the `/gait/parameters` channel to FILE.
+    /// Also write the gait parameters (last 60 s of walking) after every stride to FILE, as
+    /// JSON lines: the `/gait/parameters` messages of `--record` and `--foxglove`, each with a
+    /// `channel` field.
     #[arg(long, value_name = "FILE")]
     pub gait_out: Option<std::path::PathBuf>,
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
@@ -239,16 +240,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
                         let stride = gait.frame(frame)?;
+                        let prediction = recording::prediction_of(frame);
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
                         if let Some(v) = view.as_mut() {
-                            v.prediction(&recording::prediction_of(frame));
+                            v.prediction(&prediction);
+                            if let Some(g) = &stride {
+                                v.gait_parameters(g);
+                            }
                         }
-                        if stride.is_some() {
-                            w.gait = stride;
+                        if let Some(g) = &stride {
+                            w.gait = Some(g.parameters);
                         }
                         if let Some(r) = &recorder {
-                            r.prediction(&recording::prediction_of(frame));
+                            r.prediction(&prediction);
+                            if let Some(g) = &stride {
+                                r.gait_parameters(g);
+                            }
                             if summary.scans % 20 == 1 {
                                 w.recording = recording::status_note(r);
                             }

@@ -129,8 +129,10 @@ def read_mcap(path: str | PathLike[str], strict: bool = False) -> dict[str, Any]
     ``predictions`` (``timestamp_ms``, ``host_time_ns``, ``segment``, ``latency_us`` (m,), ``legs``
     float64 (m, 2, 4) right/left x, y, vx, vy, ``confidence`` float32 (m, 2), ``occluded`` bool
     (m, 2), ``gait_code`` uint8 (m,), ``probabilities`` float32 (m, 4)), ``metadata`` (name → list
-    of dicts), ``events`` (host time, event, detail) and ``error`` (None, or why reading stopped
-    early; ``strict=True`` raises RecordingError instead)."""
+    of dicts), ``events`` (host time, event, detail), ``gait_parameters`` (one dict per completed
+    stride, the ``/gait/parameters`` messages: ``timestamp_ms``, ``host_time_ns``, ``segment``,
+    ``window_s``, ``parameters``) and ``error`` (None, or why reading stopped early;
+    ``strict=True`` raises RecordingError instead)."""
 def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
 def simulate(
     frames: int,
