@@ -140,6 +140,12 @@ class RunConfig:
     tracker_variants: int = 4  # augmented copies of each real segment whose CNN outputs are cached for the tracker
     tracker_synthetic_frames: int = 12000  # simulated frames (half occlusion-heavy) cached for the tracker
     gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model
+    # per-window scale of the legs' separation (step length along y, step width along x), each axis drawn
+    # from [1 - gait_geometry, 1 + gait_geometry] about the legs' midpoint: other patients' step geometry
+    gait_geometry: float = 0.0
+    # per-window tempo: the window is resampled in time by a factor drawn log-uniformly from
+    # [1 / (1 + gait_tempo), 1 + gait_tempo] (faster and slower walking; labels from the nearest frame)
+    gait_tempo: float = 0.0
 
 
 class UsageError(ValueError):

@@ -352,11 +352,28 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
 
 
 def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: RunConfig, noise: bool):
-    start = int(rng.integers(0, max(1, len(seg) - length + 1)))
-    c, g = seg.centers[start : start + length], seg.gait[start : start + length]
+    """A training window of `length` frames of `seg`: centres (length, 4) and classes (padding -1), mirrored,
+    resampled in time (`gait_tempo`), with the legs' separation scaled (`gait_geometry`) and noise."""
+    tempo = 1.0
+    if cfg.gait_tempo > 0:
+        tempo = float(np.exp(rng.uniform(-np.log1p(cfg.gait_tempo), np.log1p(cfg.gait_tempo))))
+    span = int(np.ceil((length - 1) * tempo)) + 1
+    start = int(rng.integers(0, max(1, len(seg) - span + 1)))
+    c, g = np.asarray(seg.centers[start : start + span]), np.asarray(seg.gait[start : start + span])
+    if tempo != 1.0:
+        at = np.arange(length) * tempo
+        at = at[at <= len(c) - 1]
+        i0 = np.floor(at).astype(int)
+        i1 = np.minimum(i0 + 1, len(c) - 1)
+        a = (at - i0)[:, None]
+        c, g = (1 - a) * c[i0] + a * c[i1], g[np.rint(at).astype(int)]
     if rng.random() < cfg.data.mirror_p:
-        _, c, g = ltgad.mirror(np.full((len(c), 1, 2), np.nan, np.float32), c, g)
+        _, c, g = ltgad.mirror(np.full((len(c), 1, 2), np.nan, np.float32), np.asarray(c, np.float32), g)
     c = np.asarray(c, np.float32)
+    if cfg.gait_geometry > 0:
+        scale = rng.uniform(1 - cfg.gait_geometry, 1 + cfg.gait_geometry, 2).astype(np.float32)
+        mid, half = (c[:, 0:2] + c[:, 2:4]) / 2, (c[:, 2:4] - c[:, 0:2]) / 2 * scale
+        c = np.concatenate([mid - half, mid + half], 1)
     if noise:
         c = c + rng.normal(0.0, cfg.gait_noise, c.shape).astype(np.float32)
     y = D.gait_classes(np.asarray(g))

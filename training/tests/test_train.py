@@ -13,7 +13,7 @@ from ltgad_train import data as D
 from ltgad_train.config import apply_overrides, from_dict, to_dict
 from ltgad_train.losses import class_weights, gait_loss, grid_loss
 from ltgad_train.model import Bundle, load_checkpoint, save_checkpoint
-from ltgad_train.train import cache, fit, sequence_batch
+from ltgad_train.train import _gait_window, cache, fit, sequence_batch
 
 
 def _losses(step, params, n: int = 30, lr: float = 3e-3) -> list[float]:
@@ -187,3 +187,50 @@ def test_untrained_residual_tracker_is_the_cnn() -> None:
             _, (h, c) = plain.rnn.rnn(cnn[t : t + 1].unsqueeze(0), (h, c))
             torch.testing.assert_close(out[t], h[0, 0])
     assert plain.rnn.gain is None and float((out - cnn).abs().max()) > 1e-2
+
+
+def _walk(n: int) -> D.Segment:
+    """A made-up segment: right leg still at (-0.1, 0.8), left leg at x 0.12 moving 1 mm per frame along y;
+    gait codes 1..4 in turn, 7 frames each."""
+    t = np.arange(n, dtype=np.float32)
+    centers = np.stack([np.full(n, -0.1), np.full(n, 0.8), np.full(n, 0.12), 0.3 + 0.001 * t], 1).astype(np.float32)
+    gait = (np.arange(n) // 7 % 4 + 1).astype(np.int64)
+    return D.Segment("walk", np.zeros((n, 1, 2), np.float32), centers, gait, np.ones(n, bool), None, False)
+
+
+def test_gait_windows_scale_the_legs_separation_about_their_midpoint() -> None:
+    cfg = tiny_config()
+    cfg.data.mirror_p = 0.0
+    seg = _walk(300)
+    plain, y0 = _gait_window(seg, 64, np.random.default_rng(3), cfg, noise=False)
+    cfg.gait_geometry = 0.4
+    scaled, y1 = _gait_window(seg, 64, np.random.default_rng(3), cfg, noise=False)
+    np.testing.assert_array_equal(y0, y1)
+    mid = lambda c: (c[:, 0:2] + c[:, 2:4]) / 2  # noqa: E731
+    sep = lambda c: c[:, 2:4] - c[:, 0:2]  # noqa: E731
+    np.testing.assert_allclose(mid(scaled), mid(plain), atol=1e-6)
+    ratio = sep(scaled) / sep(plain)
+    # One scale per axis for the whole window, inside [0.6, 1.4], not 1.
+    np.testing.assert_allclose(ratio, np.broadcast_to(ratio[0], ratio.shape), rtol=1e-4)
+    assert ((ratio[0] >= 0.6) & (ratio[0] <= 1.4) & (np.abs(ratio[0] - 1) > 1e-3)).all()
+
+
+def test_gait_windows_resampled_in_time_keep_labels_with_their_frames() -> None:
+    cfg = tiny_config()
+    cfg.data.mirror_p = 0.0
+    cfg.gait_tempo = 0.5
+    seg = _walk(400)
+    tempos = set()
+    for seed in range(20):
+        c, y = _gait_window(seg, 64, np.random.default_rng(seed), cfg, noise=False)
+        assert c.shape == (64, 4) and y.shape == (64,)
+        # The source frames, read back from the left leg's y: evenly spaced by the tempo.
+        source = (c[:, 3] - 0.3) / 0.001
+        tempo = float(np.median(np.diff(source)))
+        np.testing.assert_allclose(np.diff(source), tempo, atol=0.02)
+        assert 1 / 1.5 - 1e-3 <= tempo <= 1.5 + 1e-3
+        tempos.add(round(tempo, 2))
+        # Each frame's label is the code of its nearest source frame.
+        want = D.gait_classes((np.rint(source).astype(int) // 7 % 4 + 1).astype(np.int64))
+        np.testing.assert_array_equal(y, want)
+    assert len(tempos) > 10, "tempos vary between windows"
