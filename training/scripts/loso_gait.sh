@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Gait-only LOSO ablation: every fold of a finished LOSO run (runs/loso) keeps its CNN and tracker, and
+# only the gait stage is trained again with the given overrides, then tested on the held-out subject
+# exactly as loso.sh does. Writes OUT/loo.json and OUT/loo.md; rerunning resumes.
+#
+#   training/scripts/loso_gait.sh OUT [overrides...]      e.g. runs/gait-geometry gait_geometry=0.3
+#
+# DATA (default ../shared/data/ltgad-real) and LOSO (default runs/loso) come from the environment.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+source training/scripts/recipe.sh
+OUT=${1:?usage: loso_gait.sh OUT [overrides...]}
+shift
+DATA=${DATA:-../shared/data/ltgad-real}
+LOSO=${LOSO:-runs/loso}
+PY=${PY:-.venv/bin/python}
+RUNS=${RUNS:-runs}
+for fold in "$LOSO"/s*/; do
+  name=$(basename "$fold")
+  [ -f "$fold/tracker.pt" ] || { echo "$fold has no finished tracker: run loso.sh first" >&2; exit 1; }
+  mkdir -p "$OUT/$name"
+  for part in cnn tracker; do
+    [ -f "$OUT/$name/$part.pt" ] || cp "$fold/$part.pt" "$OUT/$name/$part.pt"
+  done
+done
+$PY -m ltgad_train loo --by subject --resume --out "$OUT" \
+    --set "${RECIPE[@]}" "${STAGED[@]}" data.real="$DATA" init_cnn="$RUNS/pretrain/cnn.pt" "$@"
