@@ -238,46 +238,6 @@ impl Latency {
     }
 }
 
-/// Driver counters as written to `/diagnostics` (the fields of [`scip::Stats`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Counters {
-    /// Scans decoded and delivered.
-    pub scans: u64,
-    /// Lines whose checksum did not match.
-    pub checksum_errors: u64,
-    /// Other malformed or refused replies.
-    pub bad_replies: u64,
-    /// Over-long lines or blocks dropped by the framer.
-    pub frame_errors: u64,
-    /// Blocks nothing was waiting for.
-    pub discarded_blocks: u64,
-    /// Replies that did not arrive in time.
-    pub timeouts: u64,
-    /// Links lost.
-    pub disconnects: u64,
-    /// Successful reconnections.
-    pub reconnects: u64,
-    /// Gaps in the scan sequence.
-    pub discontinuities: u64,
-}
-
-impl From<scip::Stats> for Counters {
-    fn from(s: scip::Stats) -> Counters {
-        Counters {
-            scans: s.scans,
-            checksum_errors: s.checksum_errors,
-            bad_replies: s.bad_replies,
-            frame_errors: s.frame_errors,
-            discarded_blocks: s.discarded_blocks,
-            timeouts: s.timeouts,
-            disconnects: s.disconnects,
-            reconnects: s.reconnects,
-            discontinuities: s.discontinuities,
-        }
-    }
-}
-
 /// One `/diagnostics` message.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -291,7 +251,7 @@ pub struct Diagnostics {
     /// What happened, in words (empty for periodic reports).
     pub detail: String,
     /// Driver counters since the start of the run.
-    pub counters: Counters,
+    pub counters: scip::Stats,
     /// Prediction latency since the previous periodic report.
     pub latency_us: Latency,
     /// Messages the recorder dropped because its queue was full, since the start.

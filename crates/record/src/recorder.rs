@@ -10,7 +10,7 @@ use crate::error::RecordError;
 use crate::metadata::RunInfo;
 use crate::naming::file_name_for;
 use crate::parameters::GaitParameters;
-use crate::prediction::{Counters, DiagnosticEvent, Diagnostics, Latency, Prediction};
+use crate::prediction::{DiagnosticEvent, Diagnostics, Latency, Prediction};
 use crate::sink::{McapSink, SinkOptions};
 use scip::{Info, Parameters, Scan, Version};
 use std::collections::BTreeMap;
@@ -524,7 +524,7 @@ impl Worker {
             counters: self
                 .counters
                 .as_ref()
-                .map(|c| Counters::from(c.snapshot()))
+                .map(|c| c.snapshot())
                 .unwrap_or_default(),
             latency_us,
             dropped_messages: self.shared.dropped.load(Ordering::Relaxed),

@@ -17,8 +17,14 @@ pub struct Counters {
     discontinuities: AtomicU64,
 }
 
-/// A snapshot of [`Counters`].
+/// A snapshot of [`Counters`]. With the `serde` feature it (de)serializes as an object of its
+/// fields (the `counters` of a recording's `/diagnostics`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct Stats {
     /// Scans decoded and delivered.
     pub scans: u64,
