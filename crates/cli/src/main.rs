@@ -6,6 +6,7 @@ mod commands;
 mod live_gait;
 mod logger;
 mod models_args;
+mod outputs;
 mod recording;
 mod scene;
 mod status;

@@ -7,6 +7,7 @@
 
 use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
+use crate::outputs::{Format, Outputs};
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::status;
 use anyhow::Context;
@@ -30,8 +31,8 @@ pub struct Args {
     #[arg(long, value_name = "1|N|max", default_value = "max")]
     pub speed: Speed,
     /// Output: a status line per second of replayed time (text) or one JSON object per scan.
-    #[arg(long, value_enum, default_value_t = crate::commands::run::Format::Text)]
-    pub format: crate::commands::run::Format,
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
     #[command(flatten)]
     pub record: RecordArgs,
     #[command(flatten)]
@@ -65,7 +66,7 @@ impl std::str::FromStr for Speed {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
-    let mut gait = GaitChannel::new(class_weights, None)?;
+    let gait = GaitChannel::new(class_weights, None)?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mut reader = Reader::open(&args.file)?;
     // The run record comes first: it says how the laser was mounted.
@@ -104,8 +105,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
-    let mut view = args.live.start(mounting)?;
-    let mut out = crate::commands::run::Output::new(args.format);
+    let view = args.live.start(mounting)?;
+    let mut outputs = Outputs::new(recorder, view, gait, args.format);
     let window = status::shared();
     let counters = scip::Counters::default();
     let mut replay = Replay::default();
@@ -129,18 +130,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let parameters = metadata::parse_parameters(&fields)
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
                 geometry = Some(ScanGeometry::from(&parameters));
-                gait.connected(parameters.scan_period_ms())?;
-                if let Some(v) = view.as_mut() {
-                    v.sensor(&parameters);
-                }
-                if let Some(r) = &recorder {
-                    let info = metadata::parse_info(&fields);
-                    r.sensor(
-                        &parameters,
-                        &metadata::parse_version(&fields),
-                        info.as_ref(),
-                    );
-                }
+                let info = metadata::parse_info(&fields);
+                let version = metadata::parse_version(&fields);
+                outputs.sensor(&parameters, &version, info.as_ref())?;
             }
             Entry::Diagnostics(d) => {
                 if matches!(
@@ -150,10 +142,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     pipeline.reset();
                     replay.resets += 1;
                 }
-                if let Some(v) = view.as_mut() {
+                if let Some(v) = outputs.view.as_mut() {
                     v.diagnostics(&d);
                 }
-                if let (Some(r), true) = (&recorder, d.event != DiagnosticEvent::Periodic) {
+                if let (Some(r), true) = (&outputs.recorder, d.event != DiagnosticEvent::Periodic) {
                     r.event_at(d.event, d.detail, d.host_time_ns);
                 }
             }
@@ -167,16 +159,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     let due = started + due.div_f64(factor);
                     std::thread::sleep(due.saturating_duration_since(Instant::now()));
                 }
-                if let Some(r) = &recorder {
-                    r.scan_values(
-                        scan.sensor_time_ms,
-                        scan.host_time_ns,
-                        scan.first_step,
-                        scan.cluster,
-                        &scan.ranges_mm,
-                        &scan.intensities,
-                    );
-                }
                 let input = ScanInput {
                     ranges_mm: &scan.ranges_mm,
                     first_step: scan.first_step,
@@ -188,30 +170,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     host_time_ns: scan.host_time_ns,
                 };
                 replay.scans += 1;
-                if let Some(v) = view.as_mut() {
-                    v.scan(&scan.to_scan());
-                }
+                outputs.scan(&scan.to_scan());
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
-                        let prediction = recording::prediction_of(frame);
-                        let stride = gait.frame(frame)?;
-                        if let Some(v) = view.as_mut() {
-                            v.prediction(&prediction);
-                            if let Some(g) = &stride {
-                                v.gait_parameters(g);
-                            }
-                        }
-                        if let Some(r) = &recorder {
-                            r.prediction(&prediction);
-                            if let Some(g) = &stride {
-                                r.gait_parameters(g);
-                            }
-                        }
-                        if let Some(g) = &stride {
+                        let emitted = outputs.frame(frame)?;
+                        if let Some(g) = &emitted.stride {
                             window.lock().expect("status window").gait = Some(g.parameters);
                         }
-                        out.frame(frame)?;
-                        if args.format == crate::commands::run::Format::Text {
+                        if args.format == Format::Text {
                             window.lock().expect("status window").scan(frame);
                             if scan.host_time_ns >= next_status_ns {
                                 next_status_ns = scan.host_time_ns + 1_000_000_000;
@@ -219,8 +185,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                                 println!("{}", status::line(&mut w, &counters, Instant::now(), 0));
                             }
                         }
-                        last_frame = Some(prediction);
-                        last_stride = stride;
+                        last_frame = Some(emitted.prediction);
+                        last_stride = emitted.stride;
                     }
                     Err(err) => {
                         replay.rejected += 1;
@@ -248,9 +214,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             _ => {}
         }
     }
-    if let Some(r) = recorder {
-        recording::finish(r);
-    }
+    outputs.finish();
     eprintln!("{}", replay.summary(&args.file));
     match ended {
         None => Ok(()),

@@ -8,6 +8,8 @@
 
 use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
+pub use crate::outputs::Format;
+use crate::outputs::Outputs;
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
@@ -17,7 +19,6 @@ use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
 use infer::{Pipeline, PipelineConfig, ScanInput};
 use record::{DiagnosticEvent, RecorderOptions};
 use scip::{Endpoint, Event, Model, Supervisor, SupervisorConfig};
-use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -77,15 +78,6 @@ pub struct Args {
     pub live: LiveArgs,
 }
 
-/// Output formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// A status line per second.
-    Text,
-    /// One JSON object per scan.
-    Jsonl,
-}
-
 /// The built-in simulated walker sensor, served on an ephemeral loopback port.
 fn start_simulated(args: &Args) -> anyhow::Result<(Endpoint, SimThread)> {
     let source = range_source(Scene::Walker, args.sim_model, args.seed, args.occlusions)?;
@@ -116,7 +108,7 @@ fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
-    let mut gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
+    let gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = Mounting {
         upside_down: args.upside_down,
@@ -149,10 +141,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let run = recording::run_info(mounting, &[("source", source)]);
     let recorder = args.record.start(run, RecorderOptions::default())?;
-    let mut view = args.live.start(mounting)?;
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
+    let view = args.live.start(mounting)?;
+    let mut outputs = Outputs::new(recorder, view, gait, args.format);
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
@@ -163,7 +156,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         move || connect_endpoint.open(Duration::from_millis(200)),
         SupervisorConfig::default(),
     );
-    if let Some(r) = &recorder {
+    if let Some(r) = &outputs.recorder {
         r.counters(reader.counters().clone());
     }
     let window = status::shared();
@@ -179,7 +172,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let deadline = args
         .duration
         .map(|s| started + Duration::from_secs_f64(s.max(0.0)));
-    let mut out = Output::new(args.format);
     let mut summary = Summary::default();
     let mut geometry: Option<ScanGeometry> = None;
     while !stop.load(Ordering::SeqCst)
@@ -194,7 +186,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 reconnected,
             } => {
                 geometry = Some(ScanGeometry::from(parameters));
-                gait.connected(parameters.scan_period_ms())?;
                 if reconnected {
                     pipeline.reset();
                 }
@@ -208,7 +199,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     parameters.model, version.serial
                 );
                 eprintln!("{text}");
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     let event = if reconnected {
                         DiagnosticEvent::Reconnected
                     } else {
@@ -222,12 +213,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let Some(geometry) = geometry.as_ref() else {
                     continue;
                 };
-                if let Some(r) = &recorder {
-                    r.scan(scan);
-                }
-                if let Some(v) = view.as_mut() {
-                    v.scan(scan);
-                }
+                outputs.scan(scan);
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -239,30 +225,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
-                        let stride = gait.frame(frame)?;
-                        let prediction = recording::prediction_of(frame);
+                        let emitted = outputs.frame(frame)?;
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
-                        if let Some(v) = view.as_mut() {
-                            v.prediction(&prediction);
-                            if let Some(g) = &stride {
-                                v.gait_parameters(g);
-                            }
-                        }
-                        if let Some(g) = &stride {
+                        if let Some(g) = &emitted.stride {
                             w.gait = Some(g.parameters);
                         }
-                        if let Some(r) = &recorder {
-                            r.prediction(&prediction);
-                            if let Some(g) = &stride {
-                                r.gait_parameters(g);
-                            }
-                            if summary.scans % 20 == 1 {
-                                w.recording = recording::status_note(r);
-                            }
+                        if let (Some(r), 1) = (&outputs.recorder, summary.scans % 20) {
+                            w.recording = recording::status_note(r);
                         }
-                        drop(w);
-                        out.frame(frame)?;
                     }
                     Err(err) => {
                         summary.rejected += 1;
@@ -275,7 +246,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Event::Discontinuity(gap) => {
                 pipeline.reset();
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     r.event(DiagnosticEvent::Discontinuity, gap.error.to_string());
                 }
                 eprintln!(
@@ -291,18 +262,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             } => {
                 let text = format!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
                 eprintln!("{text}");
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     r.event(DiagnosticEvent::Retrying, text);
                 }
             }
         }
         if let (true, Some(device)) = (connected, reader.device()) {
-            if let Some(r) = &recorder {
-                r.sensor(device.parameters(), device.version(), device.info());
-            }
-            if let Some(v) = view.as_mut() {
-                v.sensor(device.parameters());
-            }
+            outputs.sensor(device.parameters(), device.version(), device.info())?;
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
@@ -311,9 +277,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let stats = reader.stats();
     drop(reader);
-    if let Some(r) = recorder {
-        recording::finish(r);
-    }
+    outputs.finish();
     if let Some(thread) = simulator {
         thread.stop().context("simulated sensor")?;
     }
@@ -356,40 +320,5 @@ impl Summary {
     fn percentile_ms(&mut self, p: f64) -> f64 {
         self.latencies_us.sort_unstable();
         status::percentile(&self.latencies_us, p) as f64 / 1000.0
-    }
-}
-
-/// Per-scan output on stdout.
-pub struct Output {
-    format: Format,
-    buf: Vec<u8>,
-}
-
-impl Output {
-    /// Output in `format`.
-    pub fn new(format: Format) -> Output {
-        Output {
-            format,
-            buf: Vec::with_capacity(1024),
-        }
-    }
-
-    /// Prints `frame` (jsonl only).
-    pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
-        if self.format != Format::Jsonl {
-            return Ok(());
-        }
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, frame)?;
-        self.buf.push(b'\n');
-        let mut out = std::io::stdout().lock();
-        match out.write_all(&self.buf).and_then(|()| out.flush()) {
-            Ok(()) => Ok(()),
-            // A closed pipe (`ltgad run | head`) ends the run quietly.
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-                Err(anyhow::anyhow!("stdout closed"))
-            }
-            Err(e) => Err(e.into()),
-        }
     }
 }
