@@ -5,7 +5,6 @@
 //! A Hokuyo step angle is `θ = (step − AFRT)·2π/ARES`, counter-clockwise seen from above; for a sensor
 //! mounted upright and facing the user a range `d` lands at `x = −d·sin θ`, `y = d·cos θ`.
 
-use scip::Parameters;
 use std::f64::consts::TAU;
 
 /// Whether a stored point means "no point": NaN in either coordinate, or exactly `(0, 0)`
@@ -14,7 +13,8 @@ pub fn is_no_point(x: f64, y: f64) -> bool {
     x.is_nan() || y.is_nan() || (x == 0.0 && y == 0.0)
 }
 
-/// The angular layout and valid range interval of a sensor, from its `PP` parameters.
+/// The angular layout and valid range interval of a sensor: plain values, as a sensor's `PP`
+/// parameters give them (`ltgad-hokuyo` converts its `Parameters` into this).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanGeometry {
     /// Steps per revolution (`ARES`).
@@ -29,19 +29,6 @@ pub struct ScanGeometry {
     pub dmin_mm: u32,
     /// Largest valid range in mm (`DMAX`); larger values are no-returns.
     pub dmax_mm: u32,
-}
-
-impl From<&Parameters> for ScanGeometry {
-    fn from(p: &Parameters) -> Self {
-        ScanGeometry {
-            ares: p.ares,
-            afrt: p.afrt,
-            amin: p.amin,
-            amax: p.amax,
-            dmin_mm: p.dmin,
-            dmax_mm: p.dmax,
-        }
-    }
 }
 
 impl ScanGeometry {
@@ -192,11 +179,20 @@ impl Mounting {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use scip::Model;
+
+    /// The URG-04LX / UBG-04LX-F01 layout.
+    const URG: ScanGeometry = ScanGeometry {
+        ares: 1024,
+        afrt: 384,
+        amin: 44,
+        amax: 725,
+        dmin_mm: 20,
+        dmax_mm: 5600,
+    };
 
     #[test]
     fn straight_ahead_and_left_of_the_laser() {
-        let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+        let g = URG;
         let m = Mounting::default();
         let ahead = m.to_walker(g.step_angle(384.0), 0.5);
         assert!(ahead[0].abs() < 1e-12 && (ahead[1] - 0.5).abs() < 1e-12);
@@ -213,7 +209,7 @@ mod tests {
 
     #[test]
     fn invalid_ranges_dropped_and_clusters_centred() {
-        let g = ScanGeometry::from(&Model::Urg04lx.parameters());
+        let g = URG;
         let mut out = Vec::new();
         g.points_into(
             &Mounting::default(),
@@ -274,7 +270,7 @@ mod tests {
 
     #[test]
     fn points_back_to_ranges() {
-        let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+        let g = URG;
         for m in [
             Mounting::default(),
             Mounting {

@@ -6,7 +6,6 @@
 
 use crate::device::Device;
 use crate::error::Error;
-use crate::params::Parameters;
 use crate::reply::{parse_status, Info, Status, Version};
 use crate::request::{Command, Request};
 use crate::stats::Counters;
@@ -87,7 +86,7 @@ impl<T: Read + Write> Device<T> {
         self.unwrapper.reset();
         self.sync = None;
         let pp = self.command_expect(&Request::new(Command::Parameters), &[Status::OK])?;
-        self.parameters = Parameters::parse(&pp.line_slices())?;
+        self.parameters = crate::reply::parse_parameters(&pp.line_slices())?;
         let vv = self.command_expect(&Request::new(Command::Version), &[Status::OK])?;
         self.version = Version::parse(&vv.line_slices())?;
         self.info = match self.command(&Request::new(Command::Info)) {

@@ -6,12 +6,12 @@
 use crate::error::Error;
 use crate::framer::Block;
 use crate::link::{Incoming, Link};
-use crate::params::Parameters;
 use crate::reply::{parse_status, parse_time, Info, ReplyError, Status, Version};
 use crate::request::{Command, Request, ScanEncoding, ScanRange};
 use crate::scan::{echo_command, Scan, ScanReply};
 use crate::stats::{Counter, Counters};
 use crate::time::{unix_now_ns, TimeSample, TimeSync, Unwrapper};
+use crate::Parameters;
 use std::io::{Read, Write};
 use std::sync::Arc;
 use std::time::{Duration, Instant};

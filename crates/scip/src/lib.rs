@@ -2,7 +2,7 @@
 //!
 //! Sans-IO protocol layer (bytes in, values out, no I/O):
 //! - [`codec`]: character encodings and line checksums.
-//! - [`params`]: the `PP` parameters and the known sensor models.
+//! - [`Parameters`] and [`Model`] (the `PP` values and the known models) come from `ltgad-hokuyo`.
 //! - [`command`]: the commands, their parameters and scan encodings.
 //! - [`request`]: request lines, encoded (host side) and parsed (device side).
 //! - [`framer`]: incremental reply framing with bounded memory.
@@ -40,7 +40,6 @@ pub mod device;
 mod error;
 pub mod framer;
 mod link;
-pub mod params;
 pub mod reply;
 pub mod request;
 pub mod scan;
@@ -54,7 +53,7 @@ pub use connect::ConnectOptions;
 pub use device::{Device, Reply, StreamSpec};
 pub use error::Error;
 pub use framer::{Block, FrameError, Framer, FramerStats, Limits};
-pub use params::{Model, Parameters, UnknownModel};
+pub use hokuyo::{Model, Parameters, UnknownModel};
 pub use reply::{Info, ReplyError, Status, Version};
 pub use request::{Request, RequestError};
 pub use scan::{Scan, ScanReply};

@@ -5,7 +5,7 @@
 //! the sum may itself be `;` and values may hold `;` or `:`.
 
 use crate::codec::checksum;
-use crate::params::Parameters;
+use crate::Parameters;
 use thiserror::Error;
 
 /// A reply status: two characters, compared as such (`0E` is not `0`).
@@ -278,35 +278,33 @@ impl Info {
     }
 }
 
-impl Parameters {
-    /// Reads a `PP` reply's lines. Every sum must match; unknown keys are ignored.
-    pub fn parse(lines: &[&[u8]]) -> Result<Parameters, ReplyError> {
-        let kv = parse_key_values(lines, false)?;
-        let echo = echo_text(lines.first().copied().unwrap_or(b""));
-        let num = |key: &'static str| {
-            get(&kv, key)
-                .and_then(|v| v.trim().parse::<u32>().ok())
-                .ok_or_else(|| ReplyError::MissingKey {
-                    echo: echo.clone(),
-                    key,
-                })
-        };
-        Ok(Parameters {
-            model: get(&kv, "MODL")
-                .ok_or_else(|| ReplyError::MissingKey {
-                    echo: echo.clone(),
-                    key: "MODL",
-                })?
-                .to_string(),
-            dmin: num("DMIN")?,
-            dmax: num("DMAX")?,
-            ares: num("ARES")?,
-            amin: num("AMIN")?,
-            amax: num("AMAX")?,
-            afrt: num("AFRT")?,
-            scan_rpm: num("SCAN")?,
-        })
-    }
+/// Reads a `PP` reply's lines. Every sum must match; unknown keys are ignored.
+pub fn parse_parameters(lines: &[&[u8]]) -> Result<Parameters, ReplyError> {
+    let kv = parse_key_values(lines, false)?;
+    let echo = echo_text(lines.first().copied().unwrap_or(b""));
+    let num = |key: &'static str| {
+        get(&kv, key)
+            .and_then(|v| v.trim().parse::<u32>().ok())
+            .ok_or_else(|| ReplyError::MissingKey {
+                echo: echo.clone(),
+                key,
+            })
+    };
+    Ok(Parameters {
+        model: get(&kv, "MODL")
+            .ok_or_else(|| ReplyError::MissingKey {
+                echo: echo.clone(),
+                key: "MODL",
+            })?
+            .to_string(),
+        dmin: num("DMIN")?,
+        dmax: num("DMAX")?,
+        ares: num("ARES")?,
+        amin: num("AMIN")?,
+        amax: num("AMAX")?,
+        afrt: num("AFRT")?,
+        scan_rpm: num("SCAN")?,
+    })
 }
 
 #[cfg(test)]
@@ -327,7 +325,7 @@ mod tests {
 ARES:1024;\\\nAMIN:44;7\nAMAX:725;o\nAFRT:384;6\nSCAN:600;e\n\n";
         let lines = split(block);
         assert_eq!(parse_status(lines[0], lines[1]).unwrap(), Status::OK);
-        let p = Parameters::parse(&lines).unwrap();
+        let p = parse_parameters(&lines).unwrap();
         assert_eq!(p.model, "URG-04LX(Hokuyo Automatic Co.,Ltd.)");
         let mut want = crate::Model::Urg04lx.parameters();
         want.model = p.model.clone();
@@ -350,7 +348,7 @@ ARES:1024;\\\nAMIN:44;7\nAMAX:725;o\nAFRT:384;6\nSCAN:600;e\n\n";
         let extra = format!("XTRA:a;b:c;{}\n", char::from(checksum(b"XTRA:a;b:c")));
         block.extend_from_slice(extra.as_bytes());
         let lines = split(&block);
-        let p = Parameters::parse(&lines).unwrap();
+        let p = parse_parameters(&lines).unwrap();
         assert_eq!(p, crate::Model::Utm30lx.parameters());
         let kv = parse_key_values(&lines, false).unwrap();
         assert_eq!(
@@ -362,7 +360,7 @@ ARES:1024;\\\nAMIN:44;7\nAMAX:725;o\nAFRT:384;6\nSCAN:600;e\n\n";
     #[test]
     fn sums_are_enforced_in_pp_and_tolerated_in_vv() {
         let bad = [&b"PP"[..], b"00P", b"DMIN:20;5"];
-        let err = Parameters::parse(&bad).unwrap_err();
+        let err = parse_parameters(&bad).unwrap_err();
         assert_eq!(
             err,
             ReplyError::Checksum {

@@ -9,11 +9,11 @@
 use crate::connect::ConnectOptions;
 use crate::device::{Device, StreamSpec};
 use crate::error::Error;
-use crate::params::Parameters;
 use crate::reply::Version;
 use crate::request::ScanEncoding;
 use crate::scan::Scan;
 use crate::stats::{Counter, Counters, Stats};
+use crate::Parameters;
 use std::io::{self, Read, Write};
 use std::sync::Arc;
 use std::time::Duration;

@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use scip::codec::{checksum, decode, decode_all, encode};
-use scip::{Command, Framer, Parameters, Request, Scan, ScanEncoding, ScanRange};
+use scip::{Command, Framer, Request, Scan, ScanEncoding, ScanRange};
 
 fn encoding() -> impl Strategy<Value = ScanEncoding> {
     prop_oneof![
@@ -124,7 +124,7 @@ proptest! {
             if let Ok(block) = b {
                 let _ = scan.decode(&block);
                 let lines: Vec<&[u8]> = block.lines().collect();
-                let _ = Parameters::parse(&lines);
+                let _ = scip::reply::parse_parameters(&lines);
                 let _ = Request::parse(block.echo());
             }
         });

@@ -142,9 +142,9 @@ mod tests {
     use crate::options::{ClutterOptions, TrailOptions};
     use crate::shape::Shape;
     use geom::BoundingBox;
+    use hokuyo::Model;
     use rand::rngs::StdRng;
     use rand::SeedableRng;
-    use scip::Model;
 
     fn one_leg_scene(c: [f64; 2], r: f64) -> Scene {
         let mut rng = StdRng::seed_from_u64(0);

@@ -6,7 +6,7 @@
 use crate::error::{check_in, WalkerError};
 pub use crate::span::Span;
 use geom::{BoundingBox, Mounting};
-use scip::Model;
+use hokuyo::Model;
 
 /// The simulated subject's gait.
 #[derive(Debug, Clone, PartialEq)]

@@ -231,7 +231,7 @@ impl Walk {
 mod tests {
     use super::*;
     use crate::options::Span;
-    use scip::Model;
+    use hokuyo::Model;
 
     #[test]
     fn buffer_and_time_errors_are_reported() {

@@ -259,7 +259,7 @@ fn frames_segments_and_crop() {
 
 #[test]
 fn every_model_scans_its_own_beams_at_its_own_period() {
-    for model in scip::Model::ALL {
+    for model in hokuyo::Model::ALL {
         let params = model.parameters();
         let mut walk = Walk::new(&Options {
             model,

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use scip::{Framer, Info, Limits, Parameters, Request, Scan, Version};
+use scip::{Framer, Info, Limits, Request, Scan, Version};
 
 fn frame(chunks: &[&[u8]], limits: Limits) -> Vec<Result<Vec<Vec<u8>>, scip::FrameError>> {
     let mut framer = Framer::new(limits);
@@ -16,7 +16,7 @@ fn frame(chunks: &[&[u8]], limits: Limits) -> Vec<Result<Vec<Vec<u8>>, scip::Fra
                 assert!(block.len() <= limits.max_lines);
                 let _ = scan.decode(block);
                 let lines: Vec<&[u8]> = block.lines().collect();
-                let _ = Parameters::parse(&lines);
+                let _ = scip::reply::parse_parameters(&lines);
                 let _ = Version::parse(&lines);
                 let _ = Info::parse(&lines);
                 let _ = Request::parse(block.echo());

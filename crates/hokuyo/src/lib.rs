@@ -1,4 +1,17 @@
-//! Sensor parameters (the `PP` reply) and the models this project knows.
+//! The Hokuyo sensors this project knows: their parameters (the values of a `PP` reply), the
+//! model table, and the scan geometry ([`geom::ScanGeometry`]) the parameters define.
+//!
+//! No I/O and no protocol: the driver (`ltgad-scip`) reads [`Parameters`] from a sensor, the
+//! simulators and the conventions take them from here, so neither needs the other.
+//!
+//! ```
+//! use hokuyo::Model;
+//! let geometry = geom::ScanGeometry::from(&Model::Ubg04lxF01.parameters());
+//! assert_eq!((geometry.afrt, geometry.ares), (384, 1024));
+//! ```
+#![deny(missing_docs)]
+
+use geom::ScanGeometry;
 
 /// The sensor's parameters as reported by `PP`: range limits, angular layout and rotation speed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -44,6 +57,20 @@ impl Parameters {
     /// Number of measurable steps (`AMAX - AMIN + 1`).
     pub fn step_count(&self) -> usize {
         (self.amax.saturating_sub(self.amin) + 1) as usize
+    }
+}
+
+impl From<&Parameters> for ScanGeometry {
+    /// The angular layout and valid range interval of a sensor with these parameters.
+    fn from(p: &Parameters) -> Self {
+        ScanGeometry {
+            ares: p.ares,
+            afrt: p.afrt,
+            amin: p.amin,
+            amax: p.amax,
+            dmin_mm: p.dmin,
+            dmax_mm: p.dmax,
+        }
     }
 }
 
@@ -154,5 +181,24 @@ mod tests {
         assert_eq!(Model::Urg04lx.parameters().scan_period_ms(), 100.0);
         assert_eq!(Model::Utm30lx.parameters().step_count(), 1081);
         assert_eq!(Model::Ubg04lxF01.parameters().step_count(), 682);
+    }
+
+    #[test]
+    fn geometry_takes_every_value_from_its_own_field() {
+        let p = Parameters {
+            model: "X".into(),
+            dmin: 1,
+            dmax: 2,
+            ares: 3,
+            amin: 4,
+            amax: 5,
+            afrt: 6,
+            scan_rpm: 7,
+        };
+        let g = ScanGeometry::from(&p);
+        assert_eq!(
+            (g.dmin_mm, g.dmax_mm, g.ares, g.amin, g.amax, g.afrt),
+            (1, 2, 3, 4, 5, 6)
+        );
     }
 }
