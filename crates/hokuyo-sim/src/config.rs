@@ -23,6 +23,46 @@ pub struct Faults {
     pub stall_after_scans: Option<u64>,
     /// Length of the stall. Default 0.
     pub stall_for: Duration,
+    /// End a stall early when the client closes the connection (a hung link rather than a hung
+    /// sensor: the next connection is served at once). Default false.
+    pub stall_ends_with_connection: bool,
+    /// A drop unplugs a bus-powered sensor: it boots again as configured (boot mode, timer
+    /// from `timer_start_ms`, laser off). Default false (the sensor keeps its state).
+    pub reboot_on_drop: bool,
+    /// Scan blocks of a running stream still sent after `QT` arrives, before its reply (the
+    /// blocks in flight a driver must discard). Default 0.
+    pub blocks_in_flight_at_quit: u32,
+    /// Scans (numbered from 0 like `scans_sent`) whose time-stamp line gets a wrong sum.
+    /// Default none.
+    pub corrupt_time_stamp_of: Vec<u64>,
+    /// Scans whose first data line gets a wrong sum. Default none.
+    pub corrupt_data_of: Vec<u64>,
+    /// Request lines (without their line end) left unanswered and without effect while a
+    /// stream runs, e.g. `"QT"`: the stream goes on. Default none.
+    pub ignored_while_streaming: Vec<String>,
+}
+
+/// The line end of the sensor's replies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LineEnd {
+    /// LF, as every Hokuyo sends.
+    #[default]
+    Lf,
+    /// CR alone.
+    Cr,
+    /// CR LF, as some serial bridges turn LF into.
+    CrLf,
+}
+
+impl LineEnd {
+    /// The bytes of this line end.
+    pub fn bytes(self) -> &'static [u8] {
+        match self {
+            LineEnd::Lf => b"\n",
+            LineEnd::Cr => b"\r",
+            LineEnd::CrLf => b"\r\n",
+        }
+    }
 }
 
 /// Everything that defines a simulated sensor.
@@ -38,6 +78,11 @@ pub struct SimConfig {
     pub boot_scip11: bool,
     /// Boot in time-adjust mode (only `TM` accepted until `TM2`). Default false.
     pub boot_time_adjust: bool,
+    /// Line end of every reply. Default LF.
+    pub line_end: LineEnd,
+    /// Keep every request line received, for [`crate::SimSensor::requests`]. Default false (a
+    /// long-running simulator keeps nothing).
+    pub log_requests: bool,
     /// Faults to inject. Default none.
     pub faults: Faults,
 }
@@ -50,6 +95,8 @@ impl Default for SimConfig {
             timer_start_ms: 0,
             boot_scip11: false,
             boot_time_adjust: false,
+            line_end: LineEnd::Lf,
+            log_requests: false,
             faults: Faults::default(),
         }
     }

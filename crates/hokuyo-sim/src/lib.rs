@@ -33,7 +33,7 @@ mod source;
 mod tcp;
 mod timer;
 
-pub use config::{Faults, SimConfig};
+pub use config::{Faults, LineEnd, SimConfig};
 pub use error::SimError;
 pub use profile::{Profile, StatusState, TimeFormat, NO_RETURN_12BIT};
 pub use pty::{serve_pty, PtyServer};

@@ -1,5 +1,6 @@
 //! Writing reply blocks: echo, status, parameter fields, encoded data lines, final empty line.
 
+use crate::config::LineEnd;
 use scip::codec::checksum;
 
 /// Payload characters per data line; longer data continues on the next line.
@@ -8,17 +9,21 @@ pub const DATA_LINE_LEN: usize = 64;
 /// A reply block being written into an output buffer.
 pub(crate) struct BlockWriter<'a> {
     out: &'a mut Vec<u8>,
+    /// The line end written after every line.
+    end: &'static [u8],
     /// Offsets in `out` of the sum characters written so far (for fault injection).
     sums: Vec<usize>,
 }
 
 impl<'a> BlockWriter<'a> {
-    /// Starts a block with the echo line.
-    pub fn begin(out: &'a mut Vec<u8>, echo: &[u8]) -> Self {
+    /// Starts a block with the echo line; every line will end with `end`.
+    pub fn begin(out: &'a mut Vec<u8>, echo: &[u8], end: LineEnd) -> Self {
+        let end = end.bytes();
         out.extend_from_slice(echo);
-        out.push(b'\n');
+        out.extend_from_slice(end);
         BlockWriter {
             out,
+            end,
             sums: Vec::new(),
         }
     }
@@ -31,7 +36,8 @@ impl<'a> BlockWriter<'a> {
 
     /// A SCIP 1.1 status line: one character, no sum.
     pub fn status11(self, code: u8) -> Self {
-        self.out.extend_from_slice(&[code, b'\n']);
+        self.out.push(code);
+        self.out.extend_from_slice(self.end);
         self
     }
 
@@ -42,14 +48,16 @@ impl<'a> BlockWriter<'a> {
         self.out.push(b':');
         self.out.extend_from_slice(value.as_bytes());
         let sum = checksum(&self.out[start..]);
-        self.out.extend_from_slice(&[b';', sum, b'\n']);
+        self.out.extend_from_slice(&[b';', sum]);
+        self.out.extend_from_slice(self.end);
     }
 
-    /// One line: payload, its sum, LF.
+    /// One line: payload, its sum, line end.
     pub fn line(&mut self, payload: &[u8]) {
         self.out.extend_from_slice(payload);
         self.sums.push(self.out.len());
-        self.out.extend_from_slice(&[checksum(payload), b'\n']);
+        self.out.push(checksum(payload));
+        self.out.extend_from_slice(self.end);
     }
 
     /// Encoded data split into lines of [`DATA_LINE_LEN`] characters, each with its sum.
@@ -72,7 +80,7 @@ impl<'a> BlockWriter<'a> {
 
     /// Ends the block with its empty line.
     pub fn end(self) {
-        self.out.push(b'\n');
+        self.out.extend_from_slice(self.end);
     }
 }
 
@@ -83,13 +91,13 @@ mod tests {
     #[test]
     fn fields_status_and_data_lines() {
         let mut out = Vec::new();
-        let mut b = BlockWriter::begin(&mut out, b"PP").status(*b"00");
+        let mut b = BlockWriter::begin(&mut out, b"PP", LineEnd::Lf).status(*b"00");
         b.field("ARES", "1024");
         b.end();
         assert_eq!(out, b"PP\n00P\nARES:1024;\\\n\n");
 
         let mut out = Vec::new();
-        let mut b = BlockWriter::begin(&mut out, b"MD").status(*b"99");
+        let mut b = BlockWriter::begin(&mut out, b"MD", LineEnd::Lf).status(*b"99");
         let data = vec![b'0'; 130];
         b.data(&data);
         assert_eq!(b.line_sums().len(), 3);
@@ -106,5 +114,24 @@ mod tests {
         assert_eq!(lines[3].len(), 65);
         assert_eq!(lines[4], "00P");
         assert_eq!(&lines[5..], ["", ""]);
+    }
+
+    #[test]
+    fn every_line_ends_with_the_chosen_end() {
+        for (end, text) in [
+            (LineEnd::Cr, "TM1\r00P\r000@\r\r"),
+            (LineEnd::CrLf, "TM1\r\n00P\r\n000@\r\n\r\n"),
+        ] {
+            let mut out = Vec::new();
+            let mut b = BlockWriter::begin(&mut out, b"TM1", end).status(*b"00");
+            b.line(b"000");
+            b.end();
+            assert_eq!(String::from_utf8(out).unwrap(), text, "{end:?}");
+        }
+        let mut out = Vec::new();
+        let mut b = BlockWriter::begin(&mut out, b"VV", LineEnd::CrLf).status11(b'0');
+        b.field("A", "b");
+        b.end();
+        assert_eq!(out, b"VV\r\n0\r\nA:b;M\r\n\r\n");
     }
 }

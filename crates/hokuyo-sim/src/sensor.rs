@@ -1,6 +1,6 @@
 //! The simulated sensor: a sans-IO state machine from request bytes to reply bytes.
 
-use crate::config::{Faults, SimConfig};
+use crate::config::{Faults, LineEnd, SimConfig};
 use crate::error::SimError;
 use crate::profile::{Profile, StatusState};
 use crate::reply::BlockWriter;
@@ -51,6 +51,10 @@ pub struct SimStats {
     pub stalls: u64,
     /// Input bytes discarded during stalls.
     pub discarded_bytes: u64,
+    /// Request lines left unanswered by [`Faults::ignored_while_streaming`].
+    pub ignored_requests: u64,
+    /// Connections served by a transport ([`crate::serve_connection`]).
+    pub connections: u64,
 }
 
 /// An active `MD`/`MS`/`ME` request.
@@ -82,6 +86,10 @@ pub struct SimSensor {
     timer: SensorTimer,
     source: Box<dyn RangeSource>,
     mode: Mode,
+    boot_mode: Mode,
+    timer_start_ms: u32,
+    line_end: LineEnd,
+    requests: Option<Vec<String>>,
     laser_on: bool,
     motor_level: u8,
     high_sensitivity: bool,
@@ -138,6 +146,10 @@ impl SimSensor {
             timer: SensorTimer::new(config.timer_start_ms),
             source,
             mode,
+            boot_mode: mode,
+            timer_start_ms: config.timer_start_ms,
+            line_end: config.line_end,
+            requests: config.log_requests.then(Vec::new),
             laser_on: false,
             motor_level: 0,
             high_sensitivity: false,
@@ -194,18 +206,43 @@ impl SimSensor {
         self.boot.elapsed()
     }
 
+    /// Every request line received so far (line ends stripped, empty lines included), in order,
+    /// when [`SimConfig::log_requests`] is set; otherwise empty.
+    pub fn requests(&self) -> &[String] {
+        self.requests.as_deref().unwrap_or(&[])
+    }
+
     /// Whether fault injection asked for the connection to be closed (reading clears the flag).
     pub fn take_disconnect(&mut self) -> bool {
         std::mem::take(&mut self.disconnect)
     }
 
     /// Tells the sensor its client went away: streaming stops and the laser goes off, as on an
-    /// Ethernet sensor whose connection closes. The timer keeps running.
+    /// Ethernet sensor whose connection closes. The timer keeps running. A stall ends here if
+    /// [`Faults::stall_ends_with_connection`] says so.
     pub fn connection_closed(&mut self) {
         self.stream = None;
         self.laser_on = false;
         self.line.clear();
         self.after_cr = false;
+        if self.faults.stall_ends_with_connection {
+            self.stall_until = None;
+        }
+    }
+
+    /// Counts a client connection (called by [`crate::serve_connection`]).
+    pub(crate) fn connection_opened(&mut self) {
+        self.stats.connections += 1;
+    }
+
+    /// Boots again as configured: boot mode, timer from its start value at `now`, laser off.
+    fn reboot(&mut self, now: Duration) {
+        self.connection_closed();
+        self.mode = self.boot_mode;
+        self.timer.restart(now, self.timer_start_ms);
+        self.motor_level = 0;
+        self.high_sensitivity = false;
+        self.baud = DEFAULT_BAUD;
     }
 
     /// Whether the sensor is stalled (fault injection) at `now`.
@@ -283,7 +320,11 @@ impl SimSensor {
                 _ => None,
             };
             self.stats.drops += 1;
-            self.connection_closed();
+            if self.faults.reboot_on_drop {
+                self.reboot(now);
+            } else {
+                self.connection_closed();
+            }
             self.disconnect = true;
             return true;
         }

@@ -58,6 +58,7 @@ pub fn serve_connection<T: Read + Write>(
 ) -> io::Result<Ended> {
     let mut input = [0u8; 512];
     let mut out = Vec::with_capacity(8192);
+    sensor.connection_opened();
     loop {
         if shutdown.is_requested() {
             return Ok(Ended::Shutdown);

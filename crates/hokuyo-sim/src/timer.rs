@@ -33,9 +33,14 @@ impl SensorTimer {
         ((u64::from(self.base_ms) + elapsed) % u64::from(TIMER_MODULUS)) as u32
     }
 
-    /// Sets the timer to 0 at `now`, as `RS` and a reboot do.
+    /// Sets the timer to 0 at `now`, as `RS` does.
     pub fn reset(&mut self, now: Duration) {
-        self.base_ms = 0;
+        self.restart(now, 0);
+    }
+
+    /// Makes the timer show `start_ms` (taken modulo 2^24) at `now`, as a reboot does.
+    pub fn restart(&mut self, now: Duration, start_ms: u32) {
+        self.base_ms = start_ms % TIMER_MODULUS;
         self.epoch = now;
     }
 }
@@ -60,5 +65,7 @@ mod tests {
         t.reset(Duration::from_millis(500));
         assert_eq!(t.read(Duration::from_millis(500)), 0);
         assert_eq!(t.read(Duration::from_millis(742)), 242);
+        t.restart(Duration::from_millis(800), TIMER_MODULUS + 7);
+        assert_eq!(t.read(Duration::from_millis(810)), 17);
     }
 }

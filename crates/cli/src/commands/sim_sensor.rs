@@ -77,7 +77,9 @@ impl Args {
                 drop_repeatedly: self.drop_repeatedly,
                 stall_after_scans: self.stall_after,
                 stall_for: Duration::from_millis(self.stall_ms),
+                ..Faults::default()
             },
+            ..SimConfig::default()
         }
     }
 

@@ -1,6 +1,7 @@
 //! Answering request lines, and sending the scans of a stream.
 
 use super::*;
+use crate::config::LineEnd;
 
 /// The motor level a `CR` parameter asks for: `00`-`10` as given, `99` (reset) is `00`; other
 /// values are invalid.
@@ -13,15 +14,23 @@ fn motor_level(parameter: u8) -> Option<u8> {
 }
 
 /// Writes a status-only reply block.
-fn status_block(out: &mut Vec<u8>, echo: &[u8], status: [u8; 2]) {
-    BlockWriter::begin(out, echo).status(status).end();
+fn status_block(out: &mut Vec<u8>, echo: &[u8], status: [u8; 2], end: LineEnd) {
+    BlockWriter::begin(out, echo, end).status(status).end();
 }
 
 impl SimSensor {
     /// Answers one complete request line (its end stripped).
     pub(super) fn handle_line(&mut self, now: Duration, line: &[u8], out: &mut Vec<u8>) {
+        if let Some(log) = &mut self.requests {
+            log.push(String::from_utf8_lossy(line).into_owned());
+        }
         let parsed = Request::parse(line);
         if parsed == Err(RequestError::Empty) {
+            return;
+        }
+        let ignored = &self.faults.ignored_while_streaming;
+        if self.stream.is_some() && ignored.iter().any(|i| i.as_bytes() == line) {
+            self.stats.ignored_requests += 1;
             return;
         }
         self.stats.requests += 1;
@@ -32,7 +41,7 @@ impl SimSensor {
             } else {
                 self.stats.error_replies += 1;
             }
-            BlockWriter::begin(out, line)
+            BlockWriter::begin(out, line, self.line_end)
                 .status11(if ok { b'0' } else { b'E' })
                 .end();
             return;
@@ -50,7 +59,7 @@ impl SimSensor {
         if status != *b"00" {
             self.stats.error_replies += 1;
         }
-        status_block(out, line, status);
+        status_block(out, line, status, self.line_end);
     }
 
     /// Carries out a parsed request. Replies with data are written here (returning `None`);
@@ -90,6 +99,11 @@ impl SimSensor {
                 *b"00"
             }
             Quit => {
+                if self.stream.is_some() {
+                    for _ in 0..self.faults.blocks_in_flight_at_quit {
+                        self.send_next_scan(out);
+                    }
+                }
                 self.stream = None;
                 self.laser_on = false;
                 *b"00"
@@ -112,7 +126,7 @@ impl SimSensor {
             }
             TimeRead if self.mode != Mode::TimeAdjust => *b"04",
             TimeRead => {
-                let mut block = BlockWriter::begin(out, line).status(*b"00");
+                let mut block = BlockWriter::begin(out, line, self.line_end).status(*b"00");
                 block.line(&encode(self.timer.read(now), 4));
                 block.end();
                 return None;
@@ -152,7 +166,7 @@ impl SimSensor {
                     return Some(*b"10");
                 }
                 let k = last_scan(now, self.profile.parameters.scan_rpm);
-                let block = BlockWriter::begin(out, line).status(*b"00");
+                let block = BlockWriter::begin(out, line, self.line_end).status(*b"00");
                 self.scan_block(k, encoding, range, block).end();
                 return None;
             }
@@ -200,7 +214,7 @@ impl SimSensor {
         line: &[u8],
         fields: Vec<(&'static str, String)>,
     ) -> Option<[u8; 2]> {
-        let mut block = BlockWriter::begin(out, line).status(*b"00");
+        let mut block = BlockWriter::begin(out, line, self.line_end).status(*b"00");
         for (key, value) in &fields {
             block.field(key, value);
         }
@@ -269,13 +283,29 @@ impl SimSensor {
             self.stream = None;
             self.laser_on = false;
         }
-        let block = BlockWriter::begin(out, &echo).status(*b"99");
+        let block = BlockWriter::begin(out, &echo, self.line_end).status(*b"99");
         let mut block = self.scan_block(k, encoding, range, block);
+        let n = self.stats.scans_sent;
+        // Lines after the status: the time stamp, then the data.
+        let mut targets = Vec::new();
+        if self.faults.corrupt_time_stamp_of.contains(&n) {
+            targets.push(0);
+        }
+        if self.faults.corrupt_data_of.contains(&n) {
+            targets.push(1);
+        }
         let rate = self.faults.checksum_error_rate;
         if rate > 0.0 && self.rng.random_bool(rate) {
-            let sums = block.line_sums();
-            let at = sums[self.rng.random_range(0..sums.len())];
-            block.corrupt_sum(at);
+            targets.push(self.rng.random_range(0..block.line_sums().len()));
+        }
+        targets.sort_unstable();
+        targets.dedup();
+        for &line in &targets {
+            if let Some(&at) = block.line_sums().get(line) {
+                block.corrupt_sum(at);
+            }
+        }
+        if !targets.is_empty() {
             self.stats.corrupted_scans += 1;
         }
         block.end();

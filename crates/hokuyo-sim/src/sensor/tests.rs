@@ -402,3 +402,128 @@ fn stall_fault_goes_silent_then_resumes() {
     assert_eq!(s.stats().discarded_bytes, 3);
     assert_eq!(ask(&mut s, 600, b"QT\n"), b"QT\n00P\n\n");
 }
+
+#[test]
+fn replies_use_the_configured_line_end_and_requests_are_logged() {
+    let mut s = SimSensor::new(SimConfig {
+        line_end: crate::LineEnd::CrLf,
+        log_requests: true,
+        ..SimConfig::for_model(Model::Utm30lx)
+    })
+    .unwrap();
+    assert_eq!(ask(&mut s, 0, b"\nBM\n"), b"BM\r\n00P\r\n\r\n");
+    ask(&mut s, 0, b"MD0000108000001\r\n");
+    let mut out = Vec::new();
+    s.poll(Duration::from_millis(25), &mut out);
+    // Every LF comes after a CR.
+    assert!(out.windows(2).all(|w| w[1] != b'\n' || w[0] == b'\r') && out[0] != b'\n');
+    assert_eq!(scans(&out)[0].ranges.len(), 1081);
+    assert_eq!(s.requests(), ["", "BM", "MD0000108000001"]);
+    let mut quiet = sensor(Model::Utm30lx);
+    ask(&mut quiet, 0, b"BM\n");
+    assert!(quiet.requests().is_empty());
+}
+
+#[test]
+fn scans_in_flight_are_sent_before_the_quit_reply() {
+    let mut s = faulty(Faults {
+        blocks_in_flight_at_quit: 3,
+        ..Faults::default()
+    });
+    ask(&mut s, 0, b"MD0000108000000\n");
+    let out = ask(&mut s, 30, b"QT\n");
+    let lines = blocks(&out);
+    assert_eq!(lines.len(), 4);
+    assert!(lines[..3].iter().all(|b| b[1] == b"99b"));
+    assert_eq!(lines[3], [b"QT".to_vec(), b"00P".to_vec()]);
+    assert!(!s.is_streaming());
+    assert_eq!(s.stats().scans_sent, 3);
+    // Without a stream nothing is in flight.
+    assert_eq!(ask(&mut s, 40, b"QT\n"), b"QT\n00P\n\n");
+}
+
+#[test]
+fn targeted_lines_get_wrong_sums() {
+    let mut s = faulty(Faults {
+        corrupt_data_of: vec![1, 2],
+        corrupt_time_stamp_of: vec![2, 4],
+        ..Faults::default()
+    });
+    ask(&mut s, 0, b"MD0000108000005\n");
+    let out = run(&mut s, 0, 200);
+    let wrong: Vec<Vec<usize>> = blocks(&out)
+        .iter()
+        .filter(|b| b[1] == b"99b")
+        .map(|b| {
+            (2..b.len())
+                .filter(|&i| checksum(&b[i][..b[i].len() - 1]) != b[i][b[i].len() - 1])
+                .collect()
+        })
+        .collect();
+    assert_eq!(wrong, [vec![], vec![3], vec![2, 3], vec![], vec![2]]);
+    assert_eq!(s.stats().corrupted_scans, 3);
+}
+
+#[test]
+fn ignored_requests_leave_the_stream_running() {
+    let mut s = faulty(Faults {
+        ignored_while_streaming: vec!["QT".into()],
+        ..Faults::default()
+    });
+    assert_eq!(ask(&mut s, 0, b"QT\n"), b"QT\n00P\n\n");
+    ask(&mut s, 0, b"MD0000108000000\n");
+    assert_eq!(ask(&mut s, 10, b"QT\n"), b"");
+    assert!(s.is_streaming());
+    assert_eq!(scans(&run(&mut s, 25, 50)).len(), 2);
+    assert_eq!(ask(&mut s, 60, b"QT;x\n"), b"QT;x\n00P\n\n");
+    assert_eq!(s.stats().ignored_requests, 1);
+}
+
+#[test]
+fn a_drop_reboots_the_sensor_when_asked() {
+    let config = |reboot_on_drop| SimConfig {
+        boot_time_adjust: true,
+        timer_start_ms: 5_000,
+        faults: Faults {
+            drop_after_scans: Some(2),
+            reboot_on_drop,
+            ..Faults::default()
+        },
+        ..SimConfig::for_model(Model::Utm30lx)
+    };
+    for reboot in [true, false] {
+        let mut s = SimSensor::new(config(reboot)).unwrap();
+        ask(&mut s, 0, b"TM2\n");
+        ask(&mut s, 0, b"MD0000108000000\n");
+        run(&mut s, 0, 100);
+        assert!(s.take_disconnect());
+        assert!(!s.is_streaming());
+        if reboot {
+            assert_eq!(s.mode(), Mode::TimeAdjust);
+            // Dropped after the scan of 50 ms: the timer shows 5000 then, 5250 at 300 ms.
+            assert_eq!(s.timer_ms(Duration::from_millis(300)), 5_250);
+        } else {
+            assert_eq!(s.mode(), Mode::Scip20);
+            assert_eq!(s.timer_ms(Duration::from_millis(300)), 5_300);
+        }
+    }
+}
+
+#[test]
+fn a_stall_can_end_with_the_connection() {
+    for ends in [true, false] {
+        let mut s = faulty(Faults {
+            stall_after_scans: Some(1),
+            stall_for: Duration::from_secs(3600),
+            stall_ends_with_connection: ends,
+            ..Faults::default()
+        });
+        ask(&mut s, 0, b"MD0000108000000\n");
+        run(&mut s, 0, 25);
+        assert!(s.is_stalled(Duration::from_millis(30)));
+        s.connection_closed();
+        assert_eq!(s.is_stalled(Duration::from_millis(30)), !ends);
+        let reply = ask(&mut s, 30, b"BM\n");
+        assert_eq!(reply.is_empty(), !ends);
+    }
+}
