@@ -11,6 +11,11 @@ use std::time::Duration;
 /// How long a write may wait for the client to read before its bytes are dropped.
 const WRITE_TIMEOUT: Duration = Duration::from_millis(200);
 
+/// How long an unplug waits after the last write before closing the pair: closing a master
+/// discards what the client has not read yet, and the blocks a sensor sent before it was
+/// unplugged have reached the host.
+const UNPLUG_LINGER: Duration = Duration::from_millis(100);
+
 /// The master side of a pseudo-terminal: a short read timeout, a longer write timeout.
 struct Master {
     reader: TTYPort,
@@ -106,6 +111,9 @@ impl PtyServer {
             match ended {
                 Ended::Shutdown => return Ok(()),
                 Ended::ClientLeft | Ended::Dropped => {
+                    if ended == Ended::Dropped {
+                        std::thread::sleep(UNPLUG_LINGER);
+                    }
                     log::info!(
                         "{}: re-creating {} (unplugged)",
                         self.link.display(),

@@ -1,12 +1,11 @@
-//! Fault injection against the driver's recovery: bad sums, dropped links, stalls, SCIP 1.1
+//! Fault injection against one driver connection: bad sums (random and targeted), SCIP 1.1
 //! boot, time-adjust boot and the 24-bit timer wrap.
 
 mod common;
 
-use common::{pty_sim, serial, tcp, tcp_sim};
-use hokuyo_sim::{Faults, Mode, SimConfig, TIMER_MODULUS};
-use scip::{ConnectOptions, Device, Error, Event, Model, ScanEncoding, StreamSpec};
-use scip::{Supervisor, SupervisorConfig};
+use common::{changing_scene, pty_serve, pty_sim, ranges_at, serial, tcp, tcp_sim, UTM_FULL};
+use hokuyo_sim::{Faults, Mode, Profile, SimConfig, TIMER_MODULUS};
+use scip::{ConnectOptions, Device, Error, Model, ReplyError, ScanEncoding, StreamSpec};
 use std::time::Duration;
 
 fn with_faults(model: Model, faults: Faults) -> SimConfig {
@@ -17,7 +16,7 @@ fn with_faults(model: Model, faults: Faults) -> SimConfig {
 }
 
 #[test]
-fn corrupted_checksum_lines_are_rejected_and_counted() {
+fn random_corrupted_lines_are_rejected_and_counted() {
     let faults = Faults {
         checksum_error_rate: 0.2,
         seed: 11,
@@ -60,160 +59,130 @@ fn corrupted_checksum_lines_are_rejected_and_counted() {
     assert!(bad >= 5, "rate 0.2 over 99 scans gave only {bad} bad ones");
 }
 
-/// Runs a supervisor until it delivered `scans` scans; returns the event sequence in short form.
-fn supervise<T, F>(supervisor: &mut Supervisor<T, F>, scans: usize) -> Vec<String>
-where
-    T: std::io::Read + std::io::Write,
-    F: FnMut() -> std::io::Result<T>,
-{
-    let mut events: Vec<String> = Vec::new();
-    let mut delivered = 0;
-    let mut last_stamp = 0;
-    while delivered < scans {
-        let short = match supervisor.next_event() {
-            Event::Connected { reconnected, .. } => format!("connected(re={reconnected})"),
-            Event::Scan(scan) => {
-                assert!(scan.sensor_time_ms >= last_stamp || delivered == 0);
-                last_stamp = scan.sensor_time_ms;
-                delivered += 1;
-                "scan".to_string()
+#[test]
+fn targeted_corrupted_lines_are_reported_by_line_number() {
+    let faults = Faults {
+        corrupt_data_of: vec![1],
+        corrupt_time_stamp_of: vec![3],
+        ..Faults::default()
+    };
+    let sensor = changing_scene(with_faults(Model::Utm30lx, faults));
+    let (_dir, link, sim) = pty_serve(sensor);
+    let mut dev = Device::connect(serial(&link).unwrap()).unwrap();
+    dev.start_stream(StreamSpec {
+        encoding: ScanEncoding::Range,
+        range: UTM_FULL,
+        skip: 0,
+        count: 0,
+    })
+    .unwrap();
+    let mut got = Vec::new();
+    for _ in 0..5 {
+        match dev.next_scan() {
+            Ok(scan) => {
+                assert_eq!(scan.ranges, ranges_at(scan.sensor_time_ms, UTM_FULL));
+                got.push(Ok(scan.sensor_time_ms));
             }
-            Event::Discontinuity(gap) => format!("gap(lost={})", gap.link_lost),
-            Event::Retrying { attempt, .. } => format!("retry{attempt}"),
-        };
-        if events.last().is_none_or(|l| l != "scan" || short != "scan") {
-            events.push(short);
+            Err(Error::Reply(ReplyError::Checksum { line, .. })) => got.push(Err(line)),
+            Err(e) => panic!("unexpected {e}"),
         }
     }
-    events
-}
-
-/// A supervisor that gives up on a silent link after `reply_timeout` and retries quickly.
-fn quick_config(reply_timeout: Duration) -> SupervisorConfig {
-    SupervisorConfig {
-        reply_timeout,
-        initial_backoff: Duration::from_millis(20),
-        ..SupervisorConfig::default()
-    }
-}
-
-#[test]
-fn tcp_drop_after_n_scans_is_survived_with_a_discontinuity() {
-    let faults = Faults {
-        drop_after_scans: Some(5),
-        ..Faults::default()
-    };
-    let (addr, sim) = tcp_sim(with_faults(Model::Ust10lx, faults));
-    let mut supervisor = Supervisor::new(move || tcp(addr), quick_config(Duration::from_secs(1)));
-    let events = supervise(&mut supervisor, 10);
-    let first: Vec<&str> = events.iter().map(String::as_str).take(5).collect();
+    // Scan 1's first data line (line 3) and scan 3's time stamp (line 2); 25 ms apart.
+    let t0 = got[0].unwrap();
     assert_eq!(
-        first,
-        [
-            "connected(re=false)",
-            "scan",
-            "gap(lost=true)",
-            "connected(re=true)",
-            "scan"
-        ]
+        got,
+        [Ok(t0), Err(3), Ok(t0 + 50), Err(2), Ok(t0 + 100)],
+        "{got:?}"
     );
-    let stats = supervisor.stats();
-    assert_eq!((stats.disconnects, stats.reconnects), (1, 1));
-    drop(supervisor);
-    let sim = sim.stop().unwrap().stats();
-    assert_eq!(sim.drops, 1);
-}
-
-#[test]
-fn pty_unplug_after_n_scans_is_survived_by_reopening_the_link() {
-    let faults = Faults {
-        drop_after_scans: Some(4),
-        ..Faults::default()
-    };
-    let (_dir, link, sim) = pty_sim(with_faults(Model::Ubg04lxF01, faults));
-    let path = link.clone();
-    let mut supervisor =
-        Supervisor::new(move || serial(&path), quick_config(Duration::from_secs(1)));
-    let events = supervise(&mut supervisor, 8);
-    assert_eq!(
-        events[..3],
-        ["connected(re=false)", "scan", "gap(lost=true)"]
-    );
-    assert!(
-        events.contains(&"connected(re=true)".to_string()),
-        "{events:?}"
-    );
-    assert_eq!(events.last().unwrap(), "scan");
-    drop(supervisor);
-    assert_eq!(sim.stop().unwrap().stats().drops, 1);
-}
-
-#[test]
-fn stall_is_detected_and_streaming_resumes() {
-    let faults = Faults {
-        stall_after_scans: Some(3),
-        stall_for: Duration::from_millis(1500),
-        ..Faults::default()
-    };
-    let (addr, sim) = tcp_sim(with_faults(Model::Utm30lx, faults));
-    let config = quick_config(Duration::from_millis(400));
-    let mut supervisor = Supervisor::new(move || tcp(addr), config);
-    let events = supervise(&mut supervisor, 6);
-    assert_eq!(
-        events[..3],
-        ["connected(re=false)", "scan", "gap(lost=true)"]
-    );
-    assert_eq!(events.last().unwrap(), "scan");
-    assert!(supervisor.stats().timeouts >= 1);
-    drop(supervisor);
-    assert_eq!(sim.stop().unwrap().stats().stalls, 1);
+    let stats = dev.counters().snapshot();
+    assert_eq!((stats.checksum_errors, stats.scans), (2, 3));
+    drop(dev);
+    assert_eq!(sim.stop().unwrap().stats().corrupted_scans, 2);
 }
 
 #[test]
 fn scip11_boot_is_switched_to_scip20() {
     let config = SimConfig {
         boot_scip11: true,
+        log_requests: true,
         ..SimConfig::for_model(Model::Urg04lx)
     };
     let (_dir, link, sim) = pty_sim(config);
     let mut device = Device::connect(serial(&link).unwrap()).unwrap();
-    assert_eq!(device.parameters().amax, 725);
+    assert_eq!(device.parameters(), &Profile::of(Model::Urg04lx).parameters);
+    // Then it streams: 2-character ranges, 100 ms apart.
+    let spec = StreamSpec {
+        count: 2,
+        ..StreamSpec::full(&device.parameters().clone(), ScanEncoding::Short)
+    };
+    device.start_stream(spec).unwrap();
+    let first = device.next_scan().unwrap().sensor_time_ms;
+    let scan = device.next_scan().unwrap();
+    assert_eq!(scan.ranges.len(), 682);
+    assert!((99..=101).contains(&(scan.sensor_time_ms - first)));
     device.laser_on().unwrap();
     drop(device);
     let sensor = sim.stop().unwrap();
     assert_eq!(sensor.mode(), Mode::Scip20);
     assert!(sensor.laser_on());
+    assert_eq!(sensor.requests()[..4], ["", "QT", "SCIP2.0", "QT"]);
 }
 
 #[test]
-fn time_adjust_boot_is_recovered() {
+fn time_adjust_boot_is_left_at_connect_and_time_syncs() {
     let config = SimConfig {
         boot_time_adjust: true,
+        timer_start_ms: 5_000_000,
+        log_requests: true,
         ..SimConfig::for_model(Model::Ust10lx)
     };
+    let before = scip::time::unix_now_ns() as i64;
     let (addr, sim) = tcp_sim(config);
-    let mut device = Device::connect(tcp(addr).unwrap()).unwrap();
-    assert_eq!(device.parameters().amax, 1080);
-    let sync = device.sync_time(3).unwrap();
-    assert_eq!(sync.samples, 3);
+    let options = ConnectOptions {
+        reply_timeout: Duration::from_millis(500),
+        ..ConnectOptions::default()
+    };
+    let mut device = Device::connect_with(tcp(addr).unwrap(), &options).unwrap();
+    let connected = scip::time::unix_now_ns() as i64;
+    assert_eq!(device.parameters(), &Profile::of(Model::Ust10lx).parameters);
+    let sync = device.sync_time(9).unwrap();
+    assert_eq!(sync.samples, 9);
+    // The sensor clock is (host time - its boot) + 5e6 ms, its boot lying in
+    // [before, connected]; the estimate may err by half a round trip plus the 1 ms resolution.
+    let slack = sync.round_trip_ns as i64 + 1_000_000;
+    let (lo, hi) = (
+        5_000_000_000_000 - connected - slack,
+        5_000_000_000_000 - before + slack,
+    );
+    assert!(
+        (lo..=hi).contains(&sync.offset_ns),
+        "{lo} <= {} <= {hi}",
+        sync.offset_ns
+    );
+    assert_eq!(device.time_sync(), Some(sync));
     device.laser_on().unwrap();
-    assert!(device
-        .single_scan(
-            ScanEncoding::Range,
-            scip::ScanRange {
-                start: 540,
-                end: 540,
-                cluster: 0
-            }
-        )
-        .is_ok());
+    let one = scip::ScanRange {
+        start: 540,
+        end: 540,
+        cluster: 0,
+    };
+    assert!(device.single_scan(ScanEncoding::Range, one).is_ok());
     drop(device);
     let sensor = sim.stop().unwrap();
     assert_eq!(sensor.mode(), Mode::Scip20);
+    let requests = sensor.requests();
+    assert_eq!(requests[..4], ["", "QT", "TM2", "QT"]);
+    let tm = requests.iter().position(|r| r == "TM0").expect("TM0 sent");
+    assert_eq!(requests[tm - 2..tm], ["II", "QT"]);
+    assert!(
+        requests[tm + 1..tm + 10].iter().all(|r| r == "TM1"),
+        "{requests:?}"
+    );
+    assert_eq!(requests[tm + 10], "TM2");
 }
 
 #[test]
-fn timestamps_keep_increasing_across_the_24_bit_wrap() {
+fn timestamps_unwrap_across_the_24_bit_wrap() {
     let config = SimConfig {
         timer_start_ms: TIMER_MODULUS - 400,
         ..SimConfig::for_model(Model::Utm30lx)
@@ -221,22 +190,20 @@ fn timestamps_keep_increasing_across_the_24_bit_wrap() {
     let (addr, sim) = tcp_sim(config);
     let mut device = Device::connect(tcp(addr).unwrap()).unwrap();
     device
-        .start_stream(StreamSpec::full(device.parameters(), ScanEncoding::Range))
+        .start_stream(StreamSpec::full(device.parameters(), ScanEncoding::Short))
         .unwrap();
+    let modulus = u64::from(TIMER_MODULUS);
     let mut stamps = Vec::new();
-    while stamps
-        .last()
-        .is_none_or(|&(t, _)| t < u64::from(TIMER_MODULUS) + 200)
-    {
+    while stamps.last().is_none_or(|&(t, _)| t < modulus + 200) {
         let scan = device.next_scan().unwrap();
+        assert_eq!(u64::from(scan.timestamp), scan.sensor_time_ms % modulus);
         stamps.push((scan.sensor_time_ms, scan.timestamp));
         assert!(stamps.len() < 200, "timer never wrapped: {stamps:?}");
     }
     let times: Vec<u64> = stamps.iter().map(|s| s.0).collect();
-    assert!(
-        times.windows(2).all(|w| w[1] > w[0] && w[1] - w[0] <= 26),
-        "{times:?}"
-    );
+    // 2400 rpm: exactly 25 ms apart on the unwrapped clock, from before the wrap to after it.
+    assert!(times.windows(2).all(|w| w[1] - w[0] == 25), "{times:?}");
+    assert!(times[0] < modulus, "{times:?}");
     assert!(
         stamps.iter().any(|s| s.1 < 1000),
         "raw 24-bit stamps wrapped to small values"

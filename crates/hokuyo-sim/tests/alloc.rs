@@ -1,12 +1,15 @@
-//! The steady-state decode path allocates nothing: framer + scan decoder, and a device reading a
-//! stream over a pseudo-terminal. Allocations are counted on the test's own thread only.
+//! The driver's steady-state decode path allocates nothing: framer + scan decoder on a block the
+//! simulator wrote, and a device reading a stream over a pseudo-terminal from the simulator.
+//! Allocations are counted on the test's own thread only (the simulator runs on its own).
 
 mod common;
 
-use common::{pty_sensor, Script};
-use scip::{Command, Device, Framer, Request, Scan, ScanEncoding, ScanRange, StreamSpec};
+use common::{pty_sim, serial};
+use hokuyo_sim::{SimConfig, SimSensor};
+use scip::{Device, Framer, Model, Scan, ScanEncoding, StreamSpec};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use std::time::Duration;
 
 struct Counting;
 
@@ -49,19 +52,11 @@ fn allocations(f: impl FnOnce()) -> u64 {
 
 #[test]
 fn framer_and_decoder_reuse_their_buffers() {
-    let range = ScanRange {
-        start: 0,
-        end: 1080,
-        cluster: 0,
-    };
-    let command = Command::Stream {
-        encoding: ScanEncoding::RangeIntensity,
-        range,
-        skip: 0,
-        count: 0,
-    };
-    let echo = Request::new(command).encode().unwrap();
-    let bytes = common::scan_block(&echo[..echo.len() - 1], b"99", 7, 0, &command, b"\n");
+    let mut sensor = SimSensor::new(SimConfig::for_model(Model::Utm30lx)).unwrap();
+    let mut bytes = Vec::new();
+    sensor.receive(Duration::ZERO, b"ME0000108000000\n", &mut bytes);
+    bytes.clear(); // the acknowledgement
+    sensor.poll(Duration::from_millis(25), &mut bytes);
     let mut framer = Framer::default();
     let mut scan = Scan::new();
     let mut run = |times: usize| {
@@ -73,16 +68,16 @@ fn framer_and_decoder_reuse_their_buffers() {
     };
     run(1);
     assert_eq!(allocations(|| run(50)), 0);
-    assert_eq!(scan.intensities.len(), 1081);
+    assert_eq!((scan.ranges.len(), scan.intensities.len()), (1081, 1081));
 }
 
 #[test]
 fn device_stream_reads_without_allocating() {
-    let (port, _log) = pty_sensor(Script::default());
-    let mut dev = Device::connect(port).unwrap();
+    let (_dir, link, _sim) = pty_sim(SimConfig::for_model(Model::Utm30lx));
+    let mut dev = Device::connect(serial(&link).unwrap()).unwrap();
     let spec = StreamSpec::full(&dev.parameters().clone(), ScanEncoding::Range);
     dev.start_stream(spec).unwrap();
-    dev.next_scan().unwrap();
+    let first = dev.next_scan().unwrap().timestamp;
     let mut last = 0;
     let n = allocations(|| {
         for _ in 0..20 {
@@ -90,5 +85,6 @@ fn device_stream_reads_without_allocating() {
         }
     });
     assert_eq!(n, 0);
-    assert_eq!(last, 1000 + 20 * 28);
+    // Twenty scans later, 25 ms apart: none was lost or decoded twice.
+    assert_eq!(last, first + 20 * 25);
 }

@@ -1,29 +1,29 @@
-//! Decoding cost of one scan, from encoded reply bytes through the framer and the scan decoder:
-//! a UBG-04LX `MD` scan (682 steps) and a UTM-30LX `ME` scan (1081 steps with intensities).
+//! The driver's decoding cost of one scan, from reply bytes through its framer and scan decoder:
+//! a UBG-04LX `MD` scan (682 steps) and a UTM-30LX `ME` scan (1081 steps with intensities), as
+//! the simulator writes them. It lives here, not in `ltgad-scip`, because the driver does not
+//! depend on the simulator.
 //!
-//! Run: `cargo bench -p ltgad-scip --bench decode`.
-
-#[path = "../tests/common/mod.rs"]
-mod common;
+//! Run: `cargo bench -p ltgad-hokuyo-sim --bench decode`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use scip::{Command, Framer, Request, Scan, ScanEncoding, ScanRange};
+use hokuyo_sim::{SimConfig, SimSensor};
+use scip::{Framer, Model, Scan};
 use std::hint::black_box;
+use std::time::Duration;
 
-fn block(encoding: ScanEncoding, start: u16, end: u16) -> Vec<u8> {
-    let range = ScanRange {
-        start,
-        end,
-        cluster: 0,
-    };
-    let command = Command::Stream {
-        encoding,
-        range,
-        skip: 0,
-        count: 0,
-    };
-    let echo = Request::new(command).encode().unwrap();
-    common::scan_block(&echo[..echo.len() - 1], b"99", 1234, 0, &command, b"\n")
+/// The first scan block of the stream `request` on a simulated `model`.
+fn block(model: Model, request: &[u8]) -> Vec<u8> {
+    let mut sensor = SimSensor::new(SimConfig::for_model(model)).unwrap();
+    let mut bytes = Vec::new();
+    sensor.receive(Duration::ZERO, request, &mut bytes);
+    bytes.clear(); // the acknowledgement
+    sensor.poll(Duration::from_millis(100), &mut bytes);
+    let end = bytes
+        .windows(2)
+        .position(|w| w == b"\n\n")
+        .expect("a whole block");
+    bytes.truncate(end + 2);
+    bytes
 }
 
 fn decode(c: &mut Criterion) {
@@ -31,12 +31,12 @@ fn decode(c: &mut Criterion) {
     for (name, bytes, values) in [
         (
             "UBG-04LX MD 682 steps",
-            block(ScanEncoding::Range, 44, 725),
+            block(Model::Ubg04lxF01, b"MD0044072500000\n"),
             682,
         ),
         (
             "UTM-30LX ME 1081 steps",
-            block(ScanEncoding::RangeIntensity, 0, 1080),
+            block(Model::Utm30lx, b"ME0000108000000\n"),
             1081,
         ),
     ] {
