@@ -6,8 +6,9 @@ mod common;
 use common::{changing_scene, expected_ranges, pty_sim, ranges_at, serial, tcp, tcp_serve};
 use common::{tcp_sim, UTM_FULL};
 use hokuyo_sim::{Faults, Mode, SimConfig};
+use scip::Supervisor;
 use scip::SupervisorConfig;
-use scip::{Device, Error, Event, Model, Scan, ScanEncoding, StreamSpec, Supervisor};
+use scip::{ConnectOptions, Device, Error, Event, Model, Scan, ScanEncoding, StreamSpec};
 use std::time::Duration;
 
 /// What a consumer saw, in order, with scans reduced to their sensor time.
@@ -138,7 +139,11 @@ fn pty_unplug_is_a_dead_link_then_survived_by_reopening_the_link() {
         ..SimConfig::default()
     });
     // One connection: the vanished peer is an error that says the link is dead, not a hang.
-    let mut dev = Device::connect(serial(&link).unwrap()).unwrap();
+    let named = ConnectOptions {
+        endpoint: link.display().to_string(),
+        ..ConnectOptions::default()
+    };
+    let mut dev = Device::connect_with(serial(&link).unwrap(), &named).unwrap();
     dev.start_stream(StreamSpec::full(
         &dev.parameters().clone(),
         ScanEncoding::Range,
@@ -151,10 +156,14 @@ fn pty_unplug_is_a_dead_link_then_survived_by_reopening_the_link() {
     assert!(
         matches!(
             err,
-            Error::Io(_) | Error::Disconnected | Error::Timeout { .. }
+            Error::Io { .. } | Error::Disconnected | Error::Timeout { .. }
         ),
         "{err}"
     );
+    if let Error::Io { .. } = err {
+        let named = format!("transport error on {}: ", link.display());
+        assert!(err.to_string().starts_with(&named), "{err}");
+    }
     drop(dev);
     // A supervisor reopens the re-created link after every unplug.
     let path = link.clone();
@@ -238,14 +247,30 @@ fn refused_connections_back_off_then_connect() {
         }
         tcp(addr)
     };
-    let mut sup = Supervisor::new(connect, config(300));
-    let seen = watch(&mut sup, 5, scene_at_its_time);
+    let named = SupervisorConfig {
+        endpoint: addr.to_string(),
+        ..config(300)
+    };
+    let mut sup = Supervisor::new(connect, named);
+    // The failure names where the sensor is.
+    match sup.next_event() {
+        Event::Retrying {
+            attempt: 1,
+            delay,
+            error,
+        } => {
+            assert_eq!(delay, Duration::from_millis(200));
+            assert_eq!(
+                error.to_string(),
+                format!("transport error on {addr}: unplugged")
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let seen = watch(&mut sup, 4, scene_at_its_time);
     let retry = |attempt, delay_ms| Seen::Retry { attempt, delay_ms };
-    assert_eq!(
-        seen[..4],
-        [retry(1, 200), retry(2, 400), retry(3, 800), CONNECTED]
-    );
-    assert!(matches!(seen[4], Seen::Scan(_)), "{seen:?}");
+    assert_eq!(seen[..3], [retry(2, 400), retry(3, 800), CONNECTED]);
+    assert!(matches!(seen[3], Seen::Scan(_)), "{seen:?}");
 }
 
 #[test]

@@ -20,6 +20,9 @@ pub struct ConnectOptions {
     pub reply_timeout: Duration,
     /// Counters to update (default: fresh ones); share them to keep counts across reconnects.
     pub counters: Arc<Counters>,
+    /// Where the sensor is, named in [`Error::Io`]: a serial device path or `host:port`, e.g.
+    /// [`crate::Endpoint::name`] (default [`crate::UNNAMED_ENDPOINT`]).
+    pub endpoint: String,
 }
 
 impl Default for ConnectOptions {
@@ -27,6 +30,7 @@ impl Default for ConnectOptions {
         ConnectOptions {
             reply_timeout: Duration::from_secs(1),
             counters: Arc::default(),
+            endpoint: crate::UNNAMED_ENDPOINT.to_string(),
         }
     }
 }
@@ -49,8 +53,12 @@ impl<T: Read + Write> Device<T> {
 
     /// Runs the handshake on `io` and returns a device in SCIP 2.0 mode with the laser off.
     pub fn connect_with(io: T, options: &ConnectOptions) -> Result<Device<T>, Error> {
-        let mut device =
-            Device::unconnected(io, Arc::clone(&options.counters), options.reply_timeout);
+        let mut device = Device::unconnected(
+            io,
+            Arc::clone(&options.counters),
+            options.reply_timeout,
+            options.endpoint.clone(),
+        );
         device.handshake()?;
         Ok(device)
     }

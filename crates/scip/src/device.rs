@@ -88,9 +88,14 @@ pub struct Device<T> {
 }
 
 impl<T: Read + Write> Device<T> {
-    pub(crate) fn unconnected(io: T, counters: Arc<Counters>, timeout: Duration) -> Device<T> {
+    pub(crate) fn unconnected(
+        io: T,
+        counters: Arc<Counters>,
+        timeout: Duration,
+        endpoint: String,
+    ) -> Device<T> {
         Device {
-            link: Link::new(io),
+            link: Link::new(io, endpoint),
             counters,
             timeout,
             parameters: crate::Model::Urg04lx.parameters(),

@@ -9,8 +9,14 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum Error {
     /// The transport failed (serial `EIO` after an unplug, TCP reset, …).
-    #[error("transport error: {0}")]
-    Io(#[from] std::io::Error),
+    #[error("transport error on {endpoint}: {source}")]
+    Io {
+        /// Where the sensor is: a serial device path or `host:port` (see
+        /// [`crate::ConnectOptions::endpoint`]).
+        endpoint: String,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
     /// The transport reported end of stream: the sensor closed the connection or vanished.
     #[error("the sensor closed the connection (end of stream)")]
     Disconnected,
@@ -45,6 +51,9 @@ pub enum Error {
     NotStreaming,
 }
 
+/// What [`Error::Io`] names when nobody told the driver where the sensor is.
+pub const UNNAMED_ENDPOINT: &str = "the sensor";
+
 impl Error {
     /// Whether the link is still usable: a bad or refused reply is, a dead or silent link is not.
     pub fn link_is_alive(&self) -> bool {
@@ -52,5 +61,59 @@ impl Error {
             self,
             Error::Reply(_) | Error::Status { .. } | Error::Request(_) | Error::NotStreaming
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ConnectOptions, Device};
+    use std::io;
+
+    /// A transport whose writes succeed and whose reads fail, or whose writes fail.
+    #[derive(Debug)]
+    struct Broken {
+        writes_fail: bool,
+    }
+
+    impl io::Read for Broken {
+        fn read(&mut self, _: &mut [u8]) -> io::Result<usize> {
+            Err(io::Error::other("read refused"))
+        }
+    }
+
+    impl io::Write for Broken {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if self.writes_fail {
+                return Err(io::Error::other("write refused"));
+            }
+            Ok(buf.len())
+        }
+
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn transport_errors_name_the_endpoint() {
+        for (writes_fail, what) in [(true, "write refused"), (false, "read refused")] {
+            let options = ConnectOptions {
+                endpoint: "/dev/ttyACM7".into(),
+                ..ConnectOptions::default()
+            };
+            let err = Device::connect_with(Broken { writes_fail }, &options).unwrap_err();
+            assert!(matches!(&err, Error::Io { endpoint, .. } if endpoint == "/dev/ttyACM7"));
+            assert_eq!(
+                err.to_string(),
+                format!("transport error on /dev/ttyACM7: {what}")
+            );
+            assert!(!err.link_is_alive());
+        }
+        let err = Device::connect(Broken { writes_fail: true }).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "transport error on the sensor: write refused"
+        );
     }
 }

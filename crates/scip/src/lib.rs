@@ -51,7 +51,7 @@ pub mod transport;
 pub use command::{Command, ScanEncoding, ScanRange};
 pub use connect::ConnectOptions;
 pub use device::{Device, Reply, StreamSpec};
-pub use error::Error;
+pub use error::{Error, UNNAMED_ENDPOINT};
 pub use framer::{Block, FrameError, Framer, FramerStats, Limits};
 pub use hokuyo::{Model, Parameters, UnknownModel};
 pub use reply::{Info, ReplyError, Status, Version};

@@ -30,6 +30,8 @@ impl Incoming<'_> {
 #[derive(Debug)]
 pub(crate) struct Link<T> {
     pub(crate) io: T,
+    /// Where the sensor is, for [`Error::Io`].
+    endpoint: String,
     framer: Framer,
     rbuf: Box<[u8]>,
     rpos: usize,
@@ -40,9 +42,10 @@ pub(crate) struct Link<T> {
 }
 
 impl<T: Read + Write> Link<T> {
-    pub(crate) fn new(io: T) -> Link<T> {
+    pub(crate) fn new(io: T, endpoint: String) -> Link<T> {
         Link {
             io,
+            endpoint,
             framer: Framer::default(),
             rbuf: vec![0; READ_CHUNK].into_boxed_slice(),
             rpos: 0,
@@ -76,7 +79,15 @@ impl<T: Read + Write> Link<T> {
                     timeout: Duration::ZERO,
                 })
             }
-            Err(e) => Err(Error::Io(e)),
+            Err(source) => Err(self.io_error(source)),
+        }
+    }
+
+    /// A transport failure on this link.
+    fn io_error(&self, source: std::io::Error) -> Error {
+        Error::Io {
+            endpoint: self.endpoint.clone(),
+            source,
         }
     }
 
@@ -127,7 +138,12 @@ impl<T: Read + Write> Link<T> {
                         e.kind(),
                         ErrorKind::TimedOut | ErrorKind::WouldBlock | ErrorKind::Interrupted
                     ) => {}
-                Err(e) => return Err(Error::Io(e)),
+                Err(source) => {
+                    return Err(Error::Io {
+                        endpoint: self.endpoint.clone(),
+                        source,
+                    })
+                }
             }
         }
         let Link {

@@ -34,6 +34,9 @@ pub struct SupervisorConfig {
     pub max_backoff: Duration,
     /// Bad scans in a row after which the link is restarted (default 10).
     pub max_bad_scans: u32,
+    /// Where the sensor is, named in [`Error::Io`] (a serial device path or `host:port`, e.g.
+    /// [`crate::Endpoint::name`]; default [`crate::UNNAMED_ENDPOINT`]).
+    pub endpoint: String,
 }
 
 impl Default for SupervisorConfig {
@@ -45,6 +48,7 @@ impl Default for SupervisorConfig {
             initial_backoff: Duration::from_millis(100),
             max_backoff: Duration::from_secs(2),
             max_bad_scans: 10,
+            endpoint: crate::UNNAMED_ENDPOINT.to_string(),
         }
     }
 }
@@ -197,16 +201,22 @@ impl<T: Read + Write, F: FnMut() -> io::Result<T>> Supervisor<T, F> {
         let options = ConnectOptions {
             reply_timeout: self.config.reply_timeout,
             counters: Arc::clone(&self.counters),
+            endpoint: self.config.endpoint.clone(),
         };
-        let result = (self.connect)().map_err(Error::Io).and_then(|io| {
-            let mut device = Device::connect_with(io, &options)?;
-            let spec = self
-                .config
-                .stream
-                .unwrap_or_else(|| StreamSpec::full(device.parameters(), self.config.encoding));
-            device.start_stream(StreamSpec { count: 0, ..spec })?;
-            Ok(device)
-        });
+        let result = (self.connect)()
+            .map_err(|source| Error::Io {
+                endpoint: options.endpoint.clone(),
+                source,
+            })
+            .and_then(|io| {
+                let mut device = Device::connect_with(io, &options)?;
+                let spec = self
+                    .config
+                    .stream
+                    .unwrap_or_else(|| StreamSpec::full(device.parameters(), self.config.encoding));
+                device.start_stream(StreamSpec { count: 0, ..spec })?;
+                Ok(device)
+            });
         match result {
             Ok(device) => {
                 let reconnected = self.connected_once;

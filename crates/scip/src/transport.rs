@@ -86,6 +86,14 @@ impl fmt::Display for Endpoint {
 }
 
 impl Endpoint {
+    /// The name [`crate::Error::Io`] gives it: the serial device path, or `host:port`.
+    pub fn name(&self) -> String {
+        match self {
+            Endpoint::Serial { path, .. } => path.clone(),
+            Endpoint::Tcp { host, port } => format!("{host}:{port}"),
+        }
+    }
+
     /// Opens the transport; reads and writes give up after `timeout` (the device retries reads
     /// until its own reply timeout).
     pub fn open(&self, timeout: Duration) -> io::Result<Transport> {
@@ -210,6 +218,8 @@ mod tests {
         assert!("/dev/ttyUSB0@fast".parse::<Endpoint>().is_err());
         assert_eq!(tcp("h", 1).to_string(), "tcp://h:1");
         assert_eq!(serial("/dev/x", 9600).to_string(), "/dev/x@9600");
+        assert_eq!(tcp("h", 1).name(), "h:1");
+        assert_eq!(serial("/dev/x", 9600).name(), "/dev/x");
     }
 
     #[test]

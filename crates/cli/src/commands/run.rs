@@ -160,7 +160,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let connect_endpoint = endpoint.clone();
     let mut reader = Supervisor::new(
         move || connect_endpoint.open(Duration::from_millis(200)),
-        SupervisorConfig::default(),
+        SupervisorConfig {
+            endpoint: endpoint.name(),
+            ..SupervisorConfig::default()
+        },
     );
     if let Some(r) = &recorder {
         r.counters(reader.counters().clone());

@@ -132,6 +132,7 @@ pub fn info(args: InfoArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot open {endpoint}"))?;
     let options = ConnectOptions {
         reply_timeout: args.link.reply_timeout(),
+        endpoint: endpoint.name(),
         ..Default::default()
     };
     let device = Device::connect_with(io, &options)
@@ -208,6 +209,7 @@ pub fn scan(args: ScanArgs) -> anyhow::Result<()> {
             ScanEncoding::Range
         },
         reply_timeout: args.link.reply_timeout(),
+        endpoint: endpoint.name(),
         ..SupervisorConfig::default()
     };
     let connect_to = endpoint.clone();
