@@ -234,6 +234,48 @@ fn stall_times_out_and_reconnects() {
 }
 
 #[test]
+fn a_hung_sensor_is_retried_until_it_answers_again() {
+    // The stall outlasts the connection: reconnect handshakes time out until it ends.
+    let faults = Faults {
+        stall_after_scans: Some(3),
+        stall_for: Duration::from_millis(1500),
+        ..Faults::default()
+    };
+    let sim_config = SimConfig {
+        faults,
+        ..SimConfig::for_model(Model::Utm30lx)
+    };
+    let (addr, sim) = tcp_serve(changing_scene(sim_config));
+    let quick = SupervisorConfig {
+        initial_backoff: Duration::from_millis(20),
+        ..config(400)
+    };
+    let mut sup = Supervisor::new(|| tcp(addr), quick);
+    let mut seen = Vec::new();
+    while seen.iter().filter(|s| matches!(s, Seen::Scan(_))).count() < 6 {
+        seen.extend(watch(&mut sup, 1, scene_at_its_time));
+        assert!(seen.len() < 40, "{seen:?}");
+    }
+    assert_eq!(seen[0], CONNECTED);
+    assert!(matches!(
+        seen[1..4],
+        [Seen::Scan(_), Seen::Scan(_), Seen::Scan(_)]
+    ));
+    assert_eq!(seen[4], Seen::Gap { link_lost: true });
+    let retries = seen
+        .iter()
+        .filter(|s| matches!(s, Seen::Retry { .. }))
+        .count();
+    assert!(retries >= 1, "{seen:?}");
+    assert_eq!(seen.iter().filter(|s| **s == RECONNECTED).count(), 1);
+    assert!(matches!(seen.last(), Some(Seen::Scan(_))));
+    let stats = sup.stats();
+    assert_eq!(stats.timeouts, 1 + retries as u64, "{stats:?}");
+    drop(sup);
+    assert_eq!(sim.stop().unwrap().stats().stalls, 1);
+}
+
+#[test]
 fn refused_connections_back_off_then_connect() {
     let (addr, _sim) = tcp_serve(changing_scene(SimConfig::for_model(Model::Ust10lx)));
     let mut refusals = 3;
