@@ -6,7 +6,6 @@
 
 use crate::device::Device;
 use crate::error::Error;
-use crate::params::Parameters;
 use crate::reply::{parse_status, Info, Status, Version};
 use crate::request::{Command, Request};
 use crate::stats::Counters;
@@ -21,6 +20,9 @@ pub struct ConnectOptions {
     pub reply_timeout: Duration,
     /// Counters to update (default: fresh ones); share them to keep counts across reconnects.
     pub counters: Arc<Counters>,
+    /// Where the sensor is, named in [`Error::Io`]: a serial device path or `host:port`, e.g.
+    /// [`crate::Endpoint::name`] (default [`crate::UNNAMED_ENDPOINT`]).
+    pub endpoint: String,
 }
 
 impl Default for ConnectOptions {
@@ -28,6 +30,7 @@ impl Default for ConnectOptions {
         ConnectOptions {
             reply_timeout: Duration::from_secs(1),
             counters: Arc::default(),
+            endpoint: crate::UNNAMED_ENDPOINT.to_string(),
         }
     }
 }
@@ -50,8 +53,12 @@ impl<T: Read + Write> Device<T> {
 
     /// Runs the handshake on `io` and returns a device in SCIP 2.0 mode with the laser off.
     pub fn connect_with(io: T, options: &ConnectOptions) -> Result<Device<T>, Error> {
-        let mut device =
-            Device::unconnected(io, Arc::clone(&options.counters), options.reply_timeout);
+        let mut device = Device::unconnected(
+            io,
+            Arc::clone(&options.counters),
+            options.reply_timeout,
+            options.endpoint.clone(),
+        );
         device.handshake()?;
         Ok(device)
     }
@@ -87,7 +94,7 @@ impl<T: Read + Write> Device<T> {
         self.unwrapper.reset();
         self.sync = None;
         let pp = self.command_expect(&Request::new(Command::Parameters), &[Status::OK])?;
-        self.parameters = Parameters::parse(&pp.line_slices())?;
+        self.parameters = crate::reply::parse_parameters(&pp.line_slices())?;
         let vv = self.command_expect(&Request::new(Command::Version), &[Status::OK])?;
         self.version = Version::parse(&vv.line_slices())?;
         self.info = match self.command(&Request::new(Command::Info)) {
