@@ -12,11 +12,17 @@ use std::path::Path;
 pub fn walk(path: &Path, settings: &Settings) -> Result<Walk> {
     let mut predictions = Vec::new();
     let mut spec = None;
+    let mut scan_period_ms = None;
     for entry in Reader::open(path)? {
         match entry.with_context(|| format!("reading {}", path.display()))? {
             Entry::Prediction(p) => predictions.push(p),
             Entry::Metadata { name, fields } if name == record::metadata::MODELS => {
                 spec = fields.get("spec").cloned();
+            }
+            Entry::Metadata { name, fields } if name == record::metadata::SENSOR => {
+                let parameters = record::metadata::parse_parameters(&fields)
+                    .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", path.display()))?;
+                scan_period_ms.get_or_insert(parameters.scan_period_ms());
             }
             _ => {}
         }
@@ -36,8 +42,15 @@ pub fn walk(path: &Path, settings: &Settings) -> Result<Walk> {
         }
         None => None,
     };
+    // The chain's phase durations in frames of this recording's sensor (as the live analysis
+    // of `ltgad run` counts them), not of --period-ms (which is for LTGAD recordings).
+    let mut chain = settings.decoder.chain;
+    if let Some(ms) = scan_period_ms {
+        chain.period_s = ms / 1000.0;
+    }
     let decoder = Decoder {
         class_weights: class_weights.filter(|_| settings.unweight),
+        chain,
         ..settings.decoder
     };
     // Segments: the recorded ones, and a new one wherever the sensor clock does not advance.

@@ -43,7 +43,8 @@ pub struct Args {
     /// training (which favour the double supports).
     #[arg(long)]
     pub keep_class_weights: bool,
-    /// Time between frames, ms (LTGAD recordings carry no times; the LTGAD database is 40 Hz).
+    /// Time between frames of LTGAD recordings, ms (they carry no times; the LTGAD database is
+    /// 40 Hz). MCAP recordings use their sensor's scan period, as the live analysis does.
     #[arg(long, default_value_t = 25.0)]
     pub period_ms: f64,
     #[command(flatten)]
