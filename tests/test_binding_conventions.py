@@ -1,9 +1,14 @@
 """The binding's raster, label grid, cell units and augmentations (ltgad-geom through pyo3)."""
 
+import json
+from pathlib import Path
+
 import ltgad
 import numpy as np
 import pytest
 from numpy_reference import numpy_batch
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
 def numpy_raster(points: np.ndarray) -> np.ndarray:
@@ -126,3 +131,61 @@ def test_rasterize_into_a_reused_buffer():
     assert out.sum() == 2 and out[0, 22, 56] == 1 and out[1, 0, 0] == 1
     with pytest.raises(ValueError, match="out has shape"):
         ltgad.rasterize(pts, out=np.zeros((1, 112, 112), np.uint8))
+
+
+def test_constants_are_the_ones_the_runtime_checks_the_models_against():
+    # The runtime (infer::ModelSpec) refuses a model-spec.json whose raster and grid differ from geom's;
+    # the shipped spec therefore holds geom's values, and the binding must export the same.
+    spec = json.loads((MODELS / "model-spec.json").read_text())
+    assert ltgad.DEFAULT_BOX == tuple(spec["raster"]["box"])
+    assert ltgad.RASTER_SIZE == spec["raster"]["size"]
+    assert ltgad.GRID_CELLS == spec["grid"]["cells"]
+    assert ltgad.VALUES_PER_CELL == spec["grid"]["values_per_cell"]
+    assert ltgad.GRID_VALUES == spec["grid"]["values"] == spec["tracker"]["output"]["shape"][-1]
+    assert ltgad.GAIT_STATES == tuple(spec["gait_states"])
+    assert ltgad.LEGS * ltgad.VALUES_PER_LEG == ltgad.VALUES_PER_CELL
+    assert (ltgad.LEGS, ltgad.VALUES_PER_LEG) == (2, 3)
+
+
+def test_layout_constants_locate_every_encoded_value():
+    # index = (row * GRID_CELLS + col) * VALUES_PER_CELL + leg * VALUES_PER_LEG + k, with the cells
+    # computed here from the box (row 0 = y_max, col 0 = x_min), not by the binding.
+    rng = np.random.default_rng(11)
+    centers = rng.uniform([-0.49, 0.21, -0.49, 0.21], [0.49, 1.19, 0.49, 1.19], size=(50, 4))
+    grid = ltgad.encode_labels(centers)
+    x0, x1, y0, y1 = ltgad.DEFAULT_BOX
+    n = ltgad.GRID_CELLS
+    for f in range(len(centers)):
+        for leg in range(ltgad.LEGS):
+            x, y = centers[f, 2 * leg : 2 * leg + 2]
+            r, c = (y1 - y) / (y1 - y0) * n, (x - x0) / (x1 - x0) * n
+            base = (int(r) * n + int(c)) * ltgad.VALUES_PER_CELL + leg * ltgad.VALUES_PER_LEG
+            np.testing.assert_allclose(grid[f, base : base + 3], [1.0, r - int(r), c - int(c)], atol=1e-5)
+
+
+def test_is_no_point_is_nan_or_padding():
+    pts = np.array([[[0.0, 0.0], [0.0, 0.5], [0.3, 0.0], [np.nan, 0.5], [0.2, np.nan], [-0.1, 0.6]]])
+    np.testing.assert_array_equal(ltgad.is_no_point(pts), [[True, False, False, True, True, False]])
+    assert ltgad.is_no_point(pts.astype(np.float32)[0]).shape == (6,)
+    rec = ltgad.Recording(pts.astype(np.float32), np.zeros((1, 4), np.float32))
+    assert rec.point_counts.tolist() == [3], "the reader keeps exactly the points that are not no points"
+    with pytest.raises(ValueError, match=r"\(\.\.\., 2\)"):
+        ltgad.is_no_point(np.zeros((2, 3)))
+
+
+def test_gait_classes_follow_the_state_order():
+    codes = np.array([[0, 1, 2], [3, 4, 0]], np.uint8)
+    np.testing.assert_array_equal(ltgad.gait_classes(codes), [[-1, 0, 1], [2, 3, -1]])
+    names = [ltgad.GAIT_STATES[c] for c in ltgad.gait_classes(np.array([2, 4], np.uint8))]
+    assert names == ["LS/RW", "RS/LW"]
+    with pytest.raises(ValueError, match="gait code 5"):
+        ltgad.gait_classes(np.array([1, 5], np.uint8))
+
+
+def test_mirrored_leg_slots_describe_how_mirror_moves_the_legs():
+    assert ltgad.MIRRORED_LEG_SLOTS == (1, 0), "the mirror swaps right and left"
+    cen = np.array([[-0.1, 0.6, 0.15, 0.5], [-0.3, 0.9, 0.05, 0.4]])
+    _, mirrored, _ = ltgad.mirror(np.zeros((2, 0, 2)), cen)
+    for slot, source in enumerate(ltgad.MIRRORED_LEG_SLOTS):
+        np.testing.assert_array_equal(mirrored[:, 2 * slot], -cen[:, 2 * source])
+        np.testing.assert_array_equal(mirrored[:, 2 * slot + 1], cen[:, 2 * source + 1])

@@ -15,6 +15,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import ltgad
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -109,7 +110,7 @@ def analyse_loo(loo_dir: Path, data: str, plots: Path | None = None) -> dict[str
     """Breakdown per fold of a `loo` run (each fold's own model on its held-out recordings); writes
     `<loo_dir>/analysis.json` and, with `plots`, `<plots>/<run>_<fold>_worst.png`."""
     report: dict[str, dict] = {}
-    paths = {p.name: p for p in D.find_recordings([resolve_data(data)])}
+    paths = {p.name: p for p in ltgad.find_recordings(resolve_data(data))}
     for result in sorted(loo_dir.glob("*/result.json")):
         fold = result.parent.name
         tested = json.loads(result.read_text()).get("recordings", [fold])

@@ -9,7 +9,6 @@ This module only slices arrays, samples and batches.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import ltgad
 import numpy as np
@@ -21,6 +20,7 @@ from .config import DataConfig, resolve_data
 BOX = tuple(ltgad.DEFAULT_BOX)
 SIZE = ltgad.RASTER_SIZE
 GAIT_STATES = tuple(ltgad.GAIT_STATES)
+GRID_SHAPE = (ltgad.GRID_CELLS, ltgad.GRID_CELLS, ltgad.LEGS, ltgad.VALUES_PER_LEG)  # a flat grid as [row, col, leg, k]
 
 
 @dataclass
@@ -54,8 +54,13 @@ class Segment:
 
 
 def gait_classes(codes: np.ndarray) -> np.ndarray:
-    """File codes 1..4 -> class indices 0..3; 0 (unlabelled) -> -1."""
-    return codes.astype(np.int64) - 1
+    """File codes 1..4 -> class indices 0..3; 0 (unlabelled) -> -1 (the binding's `ltgad.gait_classes`)."""
+    return np.asarray(ltgad.gait_classes(np.ascontiguousarray(codes, np.uint8)))
+
+
+def mirror_legs(per_leg: np.ndarray) -> np.ndarray:
+    """(F, 2, ...) per-leg values (right, left) as seen in the mirror: the slots of `ltgad.MIRRORED_LEG_SLOTS`."""
+    return per_leg[:, list(ltgad.MIRRORED_LEG_SLOTS)]
 
 
 def inside(centers: np.ndarray, margin: float = 0.0) -> np.ndarray:
@@ -64,25 +69,9 @@ def inside(centers: np.ndarray, margin: float = 0.0) -> np.ndarray:
     return np.asarray(ltgad.shift_keeps_inside(centers, zeros, zeros, box=BOX, size=SIZE, margin=margin))
 
 
-def find_recordings(paths: list[str]) -> list[Path]:
-    """Recording folders named by `paths`: a folder with laserpoints.csv, or the recordings inside one."""
-    found: list[Path] = []
-    for p in map(Path, paths):
-        if (p / "laserpoints.csv").is_file():
-            found.append(p)
-        elif p.is_dir():
-            subs = sorted(d for d in p.iterdir() if (d / "laserpoints.csv").is_file())
-            if not subs:
-                raise FileNotFoundError(f"{p}: no LTGAD recording here (no laserpoints.csv in it or its subfolders)")
-            found.extend(subs)
-        else:
-            raise FileNotFoundError(f"{p}: not a folder")
-    return found
-
-
 def _compact(points: np.ndarray) -> np.ndarray:
-    """Drop all-empty point columns (NaN or (0, 0) rows move last, width shrinks to the fullest frame)."""
-    empty = np.isnan(points).any(-1) | (points == 0).all(-1)  # (F, P)
+    """Drop all-empty point columns (no points, `ltgad.is_no_point`, move last; width shrinks to the fullest frame)."""
+    empty = np.asarray(ltgad.is_no_point(points))  # (F, P)
     order = np.argsort(empty, axis=1, kind="stable")
     pts = np.take_along_axis(points, order[..., None], axis=1)
     width = max(1, int((~empty).sum(1).max(initial=0)))
@@ -178,12 +167,13 @@ def load_real(cfg: DataConfig, which: str = "tracking") -> dict[str, list[Segmen
         return {}
     excluded = {e for e in cfg.exclude.split(",") if e}
     out = {}
-    for path in find_recordings([resolve_data(cfg.real)]):
+    recordings = ltgad.find_recordings(resolve_data(cfg.real))
+    for path in recordings:
         if path.name in excluded:
             continue
         rec = ltgad.read_recording(str(path))
         out[path.name] = recording_segments(rec, which, name=path.name)
-    unknown = excluded - {p.name for p in find_recordings([resolve_data(cfg.real)])}
+    unknown = excluded - {p.name for p in recordings}
     if unknown:
         raise ValueError(f"data.exclude names unknown recordings: {sorted(unknown)}")
     return out
@@ -239,7 +229,7 @@ def targets(centers: np.ndarray, labelled: np.ndarray) -> tuple[np.ndarray, np.n
     c = centers.astype(np.float64).copy()
     dummy = np.array([(BOX[0] + BOX[1]) / 2, (BOX[2] + BOX[3]) / 2] * 2)
     c[~labelled] = dummy
-    grid = np.asarray(ltgad.encode_labels(c, box=BOX)).reshape(len(c), 7, 7, 2, 3)  # [row, col, leg, k]
+    grid = np.asarray(ltgad.encode_labels(c, box=BOX)).reshape(len(c), *GRID_SHAPE)  # [row, col, leg, k]
     cells = np.asarray(ltgad.centers_to_cells(c, box=BOX), np.float32)
     return np.ascontiguousarray(grid[..., 0], np.float32), cells
 
@@ -359,5 +349,5 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
     )
     if variant >= 2:
         pts, cen = A.perturb(pts, cen, seg.labelled, rng, cfg, per_frame=False)
-    hidden = None if seg.hidden is None else (seg.hidden[:, ::-1].copy() if mirror else seg.hidden)
+    hidden = None if seg.hidden is None else (mirror_legs(seg.hidden) if mirror else seg.hidden)
     return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic)

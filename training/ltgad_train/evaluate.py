@@ -60,7 +60,7 @@ class TorchRunner:
                 y, state = self.bundle.rnn(grid.unsqueeze(0), state)  # (1, n, 294)
                 grid = y.squeeze(0)
             out.append(grid.numpy())
-        return np.concatenate(out) if out else np.zeros((0, 294), np.float32)
+        return np.concatenate(out) if out else np.zeros((0, ltgad.GRID_VALUES), np.float32)
 
     @torch.no_grad()
     def gait(self, centers: np.ndarray) -> np.ndarray:
@@ -209,7 +209,7 @@ def gait_annotated(runner: Runner, segments: list[D.Segment]) -> tuple[dict[str,
 def load_recordings(paths: list[str]) -> list[tuple[str, list[D.Segment], list[D.Segment]]]:
     """(name, tracking segments, gait segments) of every recording under `paths`."""
     out = []
-    for path in D.find_recordings(paths):
+    for path in (found for p in paths for found in ltgad.find_recordings(p)):
         rec = ltgad.read_recording(str(path))
         tracking = D.recording_segments(rec, "tracking", name=path.name)
         out.append((path.name, tracking, D.recording_segments(rec, "gait", name=path.name)))

@@ -20,9 +20,9 @@ import sys
 import time
 from pathlib import Path
 
+import ltgad
 import numpy as np
 
-from . import data as D
 from .config import RunConfig, UsageError, resolve_data
 from .evaluate import TorchRunner, evaluate, load_recordings
 from .model import load_checkpoint
@@ -101,7 +101,7 @@ def run_loo(cfg: RunConfig, folds: list[str], resume: bool = False, by: str = "r
     `folds` names the folds to run (recordings, or subjects ``s11`` with ``by="subject"``); empty = all.
     """
     out = Path(cfg.out)
-    recordings = D.find_recordings([resolve_data(cfg.data.real)])
+    recordings = ltgad.find_recordings(resolve_data(cfg.data.real))
     paths = {p.name: p for p in recordings}
     groups = fold_groups(sorted(paths), by)
     names = folds or list(groups)

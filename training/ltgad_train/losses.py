@@ -9,21 +9,27 @@ come from `ltgad.encode_labels` / `ltgad.centers_to_cells`.
 
 from __future__ import annotations
 
+import ltgad
 import torch
 import torch.nn.functional as F
 
-CELLS = 7
+CELLS = ltgad.GRID_CELLS
+LEGS = ltgad.LEGS
+K = ltgad.VALUES_PER_LEG  # confidence, row offset, col offset
 
 
 def decode_cells(grid: torch.Tensor) -> torch.Tensor:
     """Leg centres in cell units from a grid: (..., 294) -> (..., 2, 2) as [leg, (row, col)].
 
     The cell is each leg's argmax confidence (not differentiable); the
-    offsets are, so gradients reach the chosen cell's offsets.
+    offsets are, so gradients reach the chosen cell's offsets. The cell rule
+    is the Rust decoder's: the first cell on ties, and a NaN confidence never
+    wins (all NaN: cell 0).
     """
-    g = grid.reshape(*grid.shape[:-1], CELLS * CELLS, 2, 3)  # (..., 49, leg, k)
-    idx = g[..., 0].argmax(dim=-2, keepdim=True)  # (..., 1, leg)
-    offsets = torch.gather(g[..., 1:], -3, idx.unsqueeze(-1).expand(*idx.shape, 2)).squeeze(-3)  # (..., leg, 2)
+    g = grid.reshape(*grid.shape[:-1], CELLS * CELLS, LEGS, K)  # (..., 49, leg, k)
+    conf = g[..., 0].detach()
+    idx = torch.where(conf.isnan(), float("-inf"), conf).argmax(dim=-2, keepdim=True)  # (..., 1, leg)
+    offsets = torch.gather(g[..., 1:], -3, idx.unsqueeze(-1).expand(*idx.shape, K - 1)).squeeze(-3)  # (..., leg, 2)
     idx = idx.squeeze(-2)  # (..., leg)
     base = torch.stack((idx // CELLS, idx % CELLS), dim=-1).to(grid.dtype)  # (..., leg, 2)
     return base + offsets
@@ -45,12 +51,12 @@ def grid_loss(
     frames with labels. The association term (needs a time axis) is the
     squared move of each decoded centre between consecutive frames.
     """
-    conf = grid.reshape(*grid.shape[:-1], CELLS, CELLS, 2, 3)[..., 0]  # (..., 7, 7, 2)
+    conf = grid.reshape(*grid.shape[:-1], CELLS, CELLS, LEGS, K)[..., 0]  # (..., 7, 7, 2)
     m = mask.to(grid.dtype)
     frames = m.sum().clamp_min(1.0)
     conf_loss = ((conf - target_conf) ** 2).sum(dim=(-1, -2, -3))  # (...)
     decoded = decode_cells(grid)  # (..., 2, 2)
-    true = target_cells.reshape(*target_cells.shape[:-1], 2, 2).to(grid.dtype)
+    true = target_cells.reshape(*target_cells.shape[:-1], LEGS, 2).to(grid.dtype)
     det_loss = ((decoded - true) ** 2).sum(dim=(-1, -2))  # (...)
     loss = ((conf_loss + alpha * det_loss) * m).sum() / frames
     parts = {
@@ -67,7 +73,7 @@ def grid_loss(
     return loss, parts
 
 
-def class_weights(labels: torch.Tensor, classes: int = 4) -> torch.Tensor:
+def class_weights(labels: torch.Tensor, classes: int = len(ltgad.GAIT_STATES)) -> torch.Tensor:
     """Weights inversely proportional to class frequency (mean weight 1 over present classes)."""
     counts = torch.bincount(labels.flatten(), minlength=classes).to(torch.float64)
     present = counts > 0

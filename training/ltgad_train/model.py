@@ -13,14 +13,14 @@ import os
 from pathlib import Path
 from typing import Any
 
+import ltgad
 import torch
 from torch import nn
 
 from .config import CNNConfig, GaitConfig, TrackerConfig
 
-GRID_VALUES = 294  # 7 x 7 cells x 2 legs x (confidence, row offset, col offset)
-RASTER = 112  # input raster side
-GAIT_CLASSES = 4  # LDS, LS/RW, RDS, RS/LW
+GRID_VALUES = ltgad.GRID_VALUES  # 7 x 7 cells x 2 legs x (confidence, row offset, col offset)
+GAIT_CLASSES = len(ltgad.GAIT_STATES)  # LDS, LS/RW, RDS, RS/LW
 
 State = tuple[torch.Tensor, ...]
 
@@ -113,7 +113,7 @@ class ConvHead(nn.Module):
     def __init__(self, filters: int, hidden: int, out: nn.Module) -> None:
         super().__init__()
         self.net = nn.Sequential(
-            nn.Conv2d(2 * filters, hidden, 1), nn.ReLU(), nn.Conv2d(hidden, GRID_VALUES // 49, 1), out
+            nn.Conv2d(2 * filters, hidden, 1), nn.ReLU(), nn.Conv2d(hidden, ltgad.VALUES_PER_CELL, 1), out
         )
 
     def forward(self, features: torch.Tensor) -> torch.Tensor:

@@ -79,3 +79,19 @@ def test_gait_loss_ignores_unlabelled_and_weights_classes() -> None:
     w = torch.tensor([1.0, 1.0, 1.0, 1.0])
     ce = torch.nn.functional.cross_entropy(logits[0, :2], labels[0, :2])
     assert float(gait_loss(logits, labels, w)) == pytest.approx(float(ce))
+
+
+def test_decode_cells_has_the_rust_decoders_nan_and_tie_rule(rng: np.random.Generator) -> None:
+    grid = rng.random((30, 7, 7, 2, 3)).astype(np.float32)
+    best = grid[..., 0].reshape(30, 49, 2).argmax(1)  # (30, leg)
+    for f in range(0, 30, 3):  # the best cell turns NaN: the next best must win, as in geom's decoder
+        r, c = divmod(int(best[f, 0]), 7)
+        grid[f, r, c, 0, 0] = np.nan
+    grid[1, :, :, 1, 0] = np.nan  # a leg with no finite confidence: cell 0
+    grid[2, :, :, 0, 0] = 0.5  # a tie everywhere: the first cell
+    flat = grid.reshape(30, 294)
+    cells = decode_cells(torch.from_numpy(flat)).reshape(30, 4).double().numpy()
+    centers, _ = ltgad.decode_labels(flat)
+    np.testing.assert_allclose(ltgad.cells_to_centers(cells), centers, atol=1e-6)
+    np.testing.assert_allclose(cells[1, 2:], grid[1, 0, 0, 1, 1:], atol=1e-6)
+    np.testing.assert_allclose(cells[2, :2], grid[2, 0, 0, 0, 1:], atol=1e-6)

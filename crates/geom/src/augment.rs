@@ -1,6 +1,6 @@
 //! Augmentations that respect the conventions: the mirror image and pixel shifts.
 
-use crate::{frame::is_no_point, LegCentres, Raster};
+use crate::{frame::is_no_point, LegCentres, Raster, LEGS};
 
 /// Mirrors points in place (`x → −x`); no-points stay no-points.
 pub fn mirror_points(points: &mut [[f64; 2]]) {
@@ -9,12 +9,16 @@ pub fn mirror_points(points: &mut [[f64; 2]]) {
     }
 }
 
-/// The centres in the mirror: `x → −x`, and the legs swap slots (the mirrored right leg is a left leg).
+/// Slot `i` of a mirrored frame holds the leg of slot `MIRRORED_LEG_SLOTS[i]` of the original: the
+/// legs swap (the mirrored right leg is a left leg). Applies to every per-leg value (centres,
+/// visibility, point counts).
+pub const MIRRORED_LEG_SLOTS: [usize; LEGS] = [1, 0];
+
+/// The centres in the mirror: `x → −x`, and the legs change slots by [`MIRRORED_LEG_SLOTS`].
 pub fn mirror_centres(c: &LegCentres) -> LegCentres {
-    LegCentres {
-        right: [-c.left[0], c.left[1]],
-        left: [-c.right[0], c.right[1]],
-    }
+    let legs = c.legs();
+    let [right, left] = MIRRORED_LEG_SLOTS.map(|s| [-legs[s][0], legs[s][1]]);
+    LegCentres { right, left }
 }
 
 /// A shift by whole raster pixels: positive `rows` moves content towards the near edge (smaller y),

@@ -8,10 +8,16 @@
 use crate::BoundingBox;
 use thiserror::Error;
 
+/// Cells per side of the default grid.
+pub const GRID_CELLS: usize = 7;
+/// Leg slots per frame: 0 = right, 1 = left.
+pub const LEGS: usize = 2;
+/// Values per leg in a cell: `k` 0 = confidence, 1 = row offset, 2 = col offset.
+pub const VALUES_PER_LEG: usize = 3;
 /// Values per cell: (confidence, row offset, col offset) for each of the two legs.
-pub const VALUES_PER_CELL: usize = 6;
+pub const VALUES_PER_CELL: usize = LEGS * VALUES_PER_LEG;
 /// Values in the default 7×7 grid.
-pub const GRID_VALUES: usize = 7 * 7 * VALUES_PER_CELL;
+pub const GRID_VALUES: usize = GRID_CELLS * GRID_CELLS * VALUES_PER_CELL;
 
 /// The two leg centres of one frame in the walker frame, metres, as `[x, y]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,7 +90,7 @@ pub enum LabelError {
     },
 }
 
-const LEG_NAMES: [&str; 2] = ["right", "left"];
+const LEG_NAMES: [&str; LEGS] = ["right", "left"];
 
 /// The label grid over a box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,7 +106,7 @@ impl Default for LabelGrid {
     fn default() -> Self {
         LabelGrid {
             bbox: BoundingBox::default(),
-            cells: 7,
+            cells: GRID_CELLS,
         }
     }
 }
@@ -169,7 +175,7 @@ impl LabelGrid {
         }
         out.fill(0.0);
         for (leg, (cell, dr, dc)) in chosen.into_iter().enumerate() {
-            let base = cell * VALUES_PER_CELL + leg * 3;
+            let base = cell * VALUES_PER_CELL + leg * VALUES_PER_LEG;
             out[base] = 1.0;
             out[base + 1] = dr as f32;
             out[base + 2] = dc as f32;
@@ -193,16 +199,16 @@ impl LabelGrid {
         assert_eq!(grid.len(), self.values(), "label grid length");
         let mut cells = [0.0f64; 4];
         let mut confidence = [f32::NEG_INFINITY; 2];
-        for leg in 0..2 {
+        for leg in 0..LEGS {
             let mut best = 0;
             for cell in 0..self.cells * self.cells {
-                let conf = grid[cell * VALUES_PER_CELL + leg * 3];
+                let conf = grid[cell * VALUES_PER_CELL + leg * VALUES_PER_LEG];
                 if conf > confidence[leg] {
                     confidence[leg] = conf;
                     best = cell;
                 }
             }
-            let base = best * VALUES_PER_CELL + leg * 3;
+            let base = best * VALUES_PER_CELL + leg * VALUES_PER_LEG;
             cells[2 * leg] = (best / self.cells) as f64 + f64::from(grid[base + 1]);
             cells[2 * leg + 1] = (best % self.cells) as f64 + f64::from(grid[base + 2]);
         }

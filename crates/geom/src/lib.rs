@@ -27,9 +27,12 @@ pub mod gait;
 pub mod labels;
 pub mod raster;
 
-pub use augment::{mirror_centres, mirror_points, PixelShift, THESIS_SHIFTS};
+pub use augment::{mirror_centres, mirror_points, PixelShift, MIRRORED_LEG_SLOTS, THESIS_SHIFTS};
 pub use bbox::BoundingBox;
 pub use frame::{is_no_point, Mounting, ScanGeometry};
 pub use gait::GaitState;
-pub use labels::{Decoded, LabelError, LabelGrid, LegCentres, GRID_VALUES, VALUES_PER_CELL};
-pub use raster::Raster;
+pub use labels::{
+    Decoded, LabelError, LabelGrid, LegCentres, GRID_CELLS, GRID_VALUES, LEGS, VALUES_PER_CELL,
+    VALUES_PER_LEG,
+};
+pub use raster::{Raster, RASTER_SIZE};

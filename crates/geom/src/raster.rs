@@ -2,6 +2,9 @@
 
 use crate::{frame::is_no_point, BoundingBox};
 
+/// Pixels per side of the default raster (the CNN's input).
+pub const RASTER_SIZE: usize = 112;
+
 /// A `size`×`size` binary occupancy image over a box: `row = floor((y_max − y)/(y_max − y_min)·size)`,
 /// `col = floor((x − x_min)/(x_max − x_min)·size)`; points whose row or col falls outside
 /// `[0, size)` are dropped. Pixels are row-major, 1 where at least one point falls, else 0.
@@ -18,7 +21,7 @@ impl Default for Raster {
     fn default() -> Self {
         Raster {
             bbox: BoundingBox::default(),
-            size: 112,
+            size: RASTER_SIZE,
         }
     }
 }

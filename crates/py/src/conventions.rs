@@ -5,7 +5,8 @@ use crate::arrays::{
 };
 use crate::errors::label_error;
 use geom::{
-    mirror_centres, GaitState, LabelGrid, LegCentres, PixelShift, GRID_VALUES, THESIS_SHIFTS,
+    mirror_centres, GaitState, LabelGrid, LegCentres, PixelShift, GRID_CELLS, GRID_VALUES,
+    MIRRORED_LEG_SLOTS, RASTER_SIZE, THESIS_SHIFTS, VALUES_PER_CELL,
 };
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -22,7 +23,7 @@ fn centres_of(values: &[f64], frame: usize) -> LegCentres {
 fn grid_of(bbox: BoxArg) -> PyResult<LabelGrid> {
     Ok(LabelGrid {
         bbox: crate::arrays::bbox(bbox)?,
-        cells: 7,
+        cells: GRID_CELLS,
     })
 }
 
@@ -43,7 +44,7 @@ fn rasterize_frames<T: Copy + Into<f64>>(
 /// With `out` (a C-contiguous uint8 array of that shape) the images are written there and `out`
 /// is returned, so a training loop can reuse one buffer.
 #[pyfunction]
-#[pyo3(signature = (points, r#box=None, size=112, out=None))]
+#[pyo3(signature = (points, r#box=None, size=RASTER_SIZE, out=None))]
 fn rasterize<'py>(
     py: Python<'py>,
     points: Floats<'py>,
@@ -119,8 +120,9 @@ fn decode_labels<'py>(
     r#box: BoxArg,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let shape = grid.shape();
-    let frames = frames_with_trailing("grid", &shape, &[GRID_VALUES])
-        .or_else(|_| frames_with_trailing("grid", &shape, &[7, 7, 6]))?;
+    let frames = frames_with_trailing("grid", &shape, &[GRID_VALUES]).or_else(|_| {
+        frames_with_trailing("grid", &shape, &[GRID_CELLS, GRID_CELLS, VALUES_PER_CELL])
+    })?;
     let label_grid = grid_of(r#box)?;
     let values = grid.values();
     let (centres, confidence) = py.detach(|| {
@@ -238,7 +240,7 @@ fn mirror<'py>(
 
 /// Shifts points `(F, P, 2)` and centres `(F, 4)` by whole pixels per frame (`rows`, `cols` of length F).
 #[pyfunction]
-#[pyo3(signature = (points, centers, rows, cols, r#box=None, size=112))]
+#[pyo3(signature = (points, centers, rows, cols, r#box=None, size=RASTER_SIZE))]
 #[allow(clippy::too_many_arguments)]
 fn shift<'py>(
     py: Python<'py>,
@@ -276,7 +278,7 @@ fn shift<'py>(
 
 /// Whether each frame's shift keeps both centres at least `margin` m inside the box: bool (F,).
 #[pyfunction]
-#[pyo3(signature = (centers, rows, cols, r#box=None, size=112, margin=0.05))]
+#[pyo3(signature = (centers, rows, cols, r#box=None, size=RASTER_SIZE, margin=0.05))]
 fn shift_keeps_inside<'py>(
     py: Python<'py>,
     centers: Floats<'py>,
@@ -306,10 +308,16 @@ fn shift_keeps_inside<'py>(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let b = geom::BoundingBox::default();
     m.add("DEFAULT_BOX", (b.x_min, b.x_max, b.y_min, b.y_max))?;
-    m.add("RASTER_SIZE", geom::Raster::default().size)?;
-    m.add("GRID_CELLS", LabelGrid::default().cells)?;
-    m.add("VALUES_PER_CELL", geom::VALUES_PER_CELL)?;
+    m.add("RASTER_SIZE", RASTER_SIZE)?;
+    m.add("GRID_CELLS", GRID_CELLS)?;
+    m.add("LEGS", geom::LEGS)?;
+    m.add("VALUES_PER_LEG", geom::VALUES_PER_LEG)?;
+    m.add("VALUES_PER_CELL", VALUES_PER_CELL)?;
     m.add("GRID_VALUES", GRID_VALUES)?;
+    m.add(
+        "MIRRORED_LEG_SLOTS",
+        PyTuple::new(m.py(), MIRRORED_LEG_SLOTS)?,
+    )?;
     let names: Vec<&str> = GaitState::ALL.iter().map(|s| s.name()).collect();
     m.add("GAIT_STATES", PyTuple::new(m.py(), names)?)?;
     let shifts: Vec<(i32, i32)> = THESIS_SHIFTS.iter().map(|s| (s.rows, s.cols)).collect();

@@ -10,6 +10,7 @@ mod errors;
 mod frames;
 mod mcap;
 mod recording;
+mod rules;
 mod simulate;
 mod tracker;
 
@@ -24,6 +25,7 @@ fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     frames::register(m)?;
     mcap::register(m)?;
     recording::register(m)?;
+    rules::register(m)?;
     simulate::register(m)?;
     tracker::register(m)?;
     Ok(())

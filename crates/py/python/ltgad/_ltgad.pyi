@@ -13,8 +13,11 @@ FloatArray = npt.NDArray[np.float32] | npt.NDArray[np.float64]
 DEFAULT_BOX: Box
 RASTER_SIZE: int
 GRID_CELLS: int
+LEGS: int
+VALUES_PER_LEG: int
 VALUES_PER_CELL: int
 GRID_VALUES: int
+MIRRORED_LEG_SLOTS: tuple[int, int]
 GAIT_STATES: tuple[str, str, str, str]
 THESIS_SHIFTS: list[tuple[int, int]]
 
@@ -121,6 +124,10 @@ def scan_to_points(
     yaw: float = 0.0,
     offset: tuple[float, float] = (0.0, 0.0),
 ) -> npt.NDArray[np.float64]: ...
+def is_no_point(points: FloatArray) -> npt.NDArray[np.bool_]:
+    """Whether each point of (..., 2) is no point (NaN in either coordinate, or 0,0 padding): bool (...)."""
+def gait_classes(codes: npt.NDArray[np.uint8]) -> npt.NDArray[np.int64]:
+    """Class index of each gait file code: 1-4 -> 0-3, 0 (unlabelled) -> -1; other codes raise ValueError."""
 def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def read_mcap(path: str | PathLike[str], strict: bool = False) -> dict[str, Any]:
