@@ -74,11 +74,11 @@ fn generates_a_readable_labelled_recording() {
     };
     options.heading.occlusions = true;
     let sim = walker::simulate(&options).unwrap();
-    assert_eq!(back.points, sim.recording.points);
-    assert_eq!(back.frame_starts, sim.recording.frame_starts);
-    assert_eq!(back.centers, sim.recording.centers);
-    assert_eq!(back.gait, sim.recording.gait);
-    assert_eq!(back.segments, sim.recording.segments);
+    assert_eq!(back.points(), sim.recording.points());
+    assert_eq!(back.frame_starts(), sim.recording.frame_starts());
+    assert_eq!(back.centers(), sim.recording.centers());
+    assert_eq!(back.gait(), sim.recording.gait());
+    assert_eq!(back.segments(), sim.recording.segments());
     let hidden_rows = truth
         .iter()
         .filter(|r| r.split(',').skip(4).any(|n| n == "0"))

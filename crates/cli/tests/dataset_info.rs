@@ -22,12 +22,17 @@ fn write_fixture(dir: &Path, name: &str, gait: bool) -> String {
         } else {
             vec![]
         };
-        rec.push_frame(points, [-0.1, 0.5, 0.1, 0.6]);
+        rec.push_frame(points, [-0.1, 0.5, 0.1, 0.6]).unwrap();
     }
-    rec.segments = vec![Segment { start: 2, end: 4 }, Segment { start: 6, end: 7 }];
+    rec.set_segments(vec![
+        Segment { start: 2, end: 4 },
+        Segment { start: 6, end: 7 },
+    ])
+    .unwrap();
     if gait {
-        rec.gait = Some(vec![0, 1, 1, 2, 3, 4, 4, 0, 0, 0]);
-        rec.gait_segments = vec![Segment { start: 0, end: 5 }];
+        let codes = vec![0, 1, 1, 2, 3, 4, 4, 0, 0, 0];
+        rec.set_gait(codes, vec![Segment { start: 0, end: 5 }])
+            .unwrap();
     }
     let folder = dir.join(name);
     write_recording(&folder, &rec).unwrap();

@@ -274,11 +274,11 @@ fn import_export_round_trip_and_replay_of_an_ltgad_recording() {
     ok(&out);
     let original = dataset::read_recording(&sim).unwrap();
     let exported = dataset::read_recording(&back).unwrap();
-    assert_eq!(exported.frame_starts, original.frame_starts);
+    assert_eq!(exported.frame_starts(), original.frame_starts());
     let worst = original
-        .points
+        .points()
         .iter()
-        .zip(&exported.points)
+        .zip(exported.points())
         .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
         .fold(0.0f32, f32::max);
     assert!(
@@ -286,11 +286,11 @@ fn import_export_round_trip_and_replay_of_an_ltgad_recording() {
         "points moved by up to {worst} m (ranges are whole mm)"
     );
     assert!(
-        exported.centers.iter().all(|c| *c == [0.0; 4]),
+        exported.centers().iter().all(|c| *c == [0.0; 4]),
         "no predictions, no labels"
     );
-    assert!(exported.gait.is_none());
-    assert_eq!(exported.segments, original.segments);
+    assert!(exported.gait().is_none());
+    assert_eq!(exported.segments(), original.segments());
 
     // Replayed with the models, the import gets predictions; exported again, they become labels.
     let out = ltgad()
@@ -311,13 +311,13 @@ fn import_export_round_trip_and_replay_of_an_ltgad_recording() {
     ok(&out);
     let labelled = dataset::read_recording(&back).unwrap();
     assert_eq!(labelled.frames(), 200);
-    let gait = labelled.gait.as_ref().expect("predicted phases");
+    let gait = labelled.gait().expect("predicted phases");
     assert!(gait.iter().all(|c| (1..=4).contains(c)));
     // The predicted centres sit near the simulator's labels.
     let near = labelled
-        .centers
+        .centers()
         .iter()
-        .zip(&original.centers)
+        .zip(original.centers())
         .filter(|(p, t)| (p[0] - t[0]).hypot(p[1] - t[1]) < 0.1)
         .count();
     assert!(

@@ -176,8 +176,8 @@ pub enum ErrorKind {
         /// The previous range's line.
         prev_line: usize,
     },
-    /// An in-memory [`Recording`](crate::Recording) that cannot be written as it is.
-    #[error("cannot write the recording: {0}")]
+    /// An in-memory [`Recording`](crate::Recording) whose fields break its rules (the message names the field).
+    #[error("invalid recording: {0}")]
     Inconsistent(String),
 }
 

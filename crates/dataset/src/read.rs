@@ -6,7 +6,7 @@ use crate::error::{DatasetError, ErrorKind};
 use crate::files::{CENTERS, GAIT_STATES, GAIT_VALID, LASERPOINTS, VALID};
 use crate::lines::{field_text, fields, Lines};
 use crate::segments::read_segments;
-use crate::Recording;
+use crate::{Recording, RecordingParts};
 use geom::{is_no_point, GaitState};
 use std::fs::File;
 use std::io::{BufRead, BufReader};
@@ -73,7 +73,7 @@ pub fn read_recording(dir: impl AsRef<Path>) -> Result<Recording, DatasetError> 
                 .map(|n| n.to_string_lossy().into_owned())
         })
         .unwrap_or_default();
-    Ok(Recording {
+    Recording::from_parts(RecordingParts {
         name,
         points,
         frame_starts,
@@ -82,6 +82,7 @@ pub fn read_recording(dir: impl AsRef<Path>) -> Result<Recording, DatasetError> 
         segments,
         gait_segments,
     })
+    .map_err(|kind| DatasetError::new(dir, None, kind))
 }
 
 /// Opens a file; `None` if it does not exist.

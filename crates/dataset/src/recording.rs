@@ -28,10 +28,27 @@ impl Segment {
 }
 
 /// A recording: per-frame laser points (walker frame, metres), labels and segments.
-/// All points are stored back to back; frame `i` owns `points[frame_starts[i]..frame_starts[i + 1]]`,
+/// All points are stored back to back; frame `i` owns `points()[frame_starts()[i]..frame_starts()[i + 1]]`,
 /// with no padding, so memory stays near the size of the data.
+///
+/// Every way to build or change one keeps it consistent (see [`Recording::from_parts`] for the
+/// rules), so whatever holds a `Recording` can write it and read it back unchanged.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Recording {
+    /// Folder name or a caller-chosen label.
+    pub name: String,
+    points: Vec<[f32; 2]>,
+    frame_starts: Vec<usize>,
+    centers: Vec<[f32; 4]>,
+    gait: Option<Vec<u8>>,
+    segments: Vec<Segment>,
+    gait_segments: Vec<Segment>,
+}
+
+/// The fields of a [`Recording`], unchecked: build one with [`Recording::from_parts`], take one
+/// apart with [`Recording::into_parts`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RecordingParts {
     /// Folder name or a caller-chosen label.
     pub name: String,
     /// All points of all frames, `[x, y]` metres.
@@ -56,6 +73,113 @@ impl Recording {
             frame_starts: vec![0],
             ..Recording::default()
         }
+    }
+
+    /// A recording from its fields, checked: offsets that start at 0, never decrease and end at
+    /// `points.len()`; finite points that are not no-points; one finite centre row (and gait code
+    /// 0-4, if any) per frame; segments inside the recording, ascending and disjoint; no gait
+    /// segments without gait codes. No offsets at all (and no points) count as zero frames.
+    /// The error names the field and the frame or range at fault.
+    pub fn from_parts(parts: RecordingParts) -> Result<Recording, ErrorKind> {
+        let RecordingParts {
+            name,
+            points,
+            frame_starts,
+            centers,
+            gait,
+            segments,
+            gait_segments,
+        } = parts;
+        let recording = Recording {
+            name,
+            points,
+            frame_starts,
+            centers,
+            gait,
+            segments,
+            gait_segments,
+        };
+        recording.validate()?;
+        Ok(recording)
+    }
+
+    /// The fields, to change and check again with [`Recording::from_parts`].
+    pub fn into_parts(self) -> RecordingParts {
+        RecordingParts {
+            name: self.name,
+            points: self.points,
+            frame_starts: self.frame_starts,
+            centers: self.centers,
+            gait: self.gait,
+            segments: self.segments,
+            gait_segments: self.gait_segments,
+        }
+    }
+
+    /// All points of all frames back to back, `[x, y]` metres.
+    pub fn points(&self) -> &[[f32; 2]] {
+        &self.points
+    }
+
+    /// `frames + 1` offsets into [`Recording::points`] (empty for `Recording::default()`).
+    pub fn frame_starts(&self) -> &[usize] {
+        &self.frame_starts
+    }
+
+    /// Per frame `x_right, y_right, x_left, y_left` metres; all zero where unlabelled.
+    pub fn centers(&self) -> &[[f32; 4]] {
+        &self.centers
+    }
+
+    /// Per-frame gait code 0-4 (0 unlabelled); `None` when the recording has no gait codes.
+    pub fn gait(&self) -> Option<&[u8]> {
+        self.gait.as_deref()
+    }
+
+    /// Tracking segments (valid.txt): each is a discontinuity for recurrent state.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Segments whose gait labels are usable (gait_valid.txt).
+    pub fn gait_segments(&self) -> &[Segment] {
+        &self.gait_segments
+    }
+
+    /// Replaces the tracking segments; refused (and nothing changed) unless they lie inside the
+    /// recording, ascending and disjoint.
+    pub fn set_segments(&mut self, segments: Vec<Segment>) -> Result<(), ErrorKind> {
+        check_list("segments", &segments, self.frames())?;
+        self.segments = segments;
+        Ok(())
+    }
+
+    /// Sets the gait codes (one per frame, 0-4) and the segments where they are usable; refused
+    /// (and nothing changed) otherwise.
+    pub fn set_gait(&mut self, codes: Vec<u8>, segments: Vec<Segment>) -> Result<(), ErrorKind> {
+        check_gait(&codes, self.frames())?;
+        check_list("gait_segments", &segments, self.frames())?;
+        self.gait = Some(codes);
+        self.gait_segments = segments;
+        Ok(())
+    }
+
+    /// Replaces the centres of frame `frame`; refused (and nothing changed) when the frame does not
+    /// exist or a value is not finite.
+    pub fn set_frame_centers(&mut self, frame: usize, centers: [f32; 4]) -> Result<(), ErrorKind> {
+        check_centers(frame, &centers)?;
+        let frames = self.frames();
+        let row = self.centers.get_mut(frame).ok_or_else(|| {
+            ErrorKind::Inconsistent(format!("centers: no frame {frame} in {frames} frames"))
+        })?;
+        *row = centers;
+        Ok(())
+    }
+
+    /// Removes the gait codes and gait segments.
+    pub fn clear_gait(&mut self) {
+        self.gait = None;
+        self.gait_segments.clear();
     }
 
     /// Number of frames.
@@ -101,24 +225,41 @@ impl Recording {
     }
 
     /// Appends a frame: its points (no-points, see [`geom::is_no_point`], are dropped, as padding is
-    /// when reading) and its centres. Gait codes, if any, go into [`Recording::gait`] separately.
-    pub fn push_frame(&mut self, points: impl IntoIterator<Item = [f32; 2]>, centers: [f32; 4]) {
+    /// when reading) and its centres. With gait codes, the new frame gets code 0 (unlabelled).
+    /// Refused (and nothing changed) when a point or a centre is infinite or a centre is NaN.
+    pub fn push_frame(
+        &mut self,
+        points: impl IntoIterator<Item = [f32; 2]>,
+        centers: [f32; 4],
+    ) -> Result<(), ErrorKind> {
+        let frame = self.frames();
+        check_centers(frame, &centers)?;
         if self.frame_starts.is_empty() {
             self.frame_starts.push(self.points.len());
         }
+        let before = self.points.len();
         let real = points
             .into_iter()
             .filter(|&[x, y]| !is_no_point(f64::from(x), f64::from(y)));
         self.points.extend(real);
+        if let Some([x, y]) = self.points[before..]
+            .iter()
+            .find(|p| !p[0].is_finite() || !p[1].is_finite())
+        {
+            let err = point_error(frame, *x, *y);
+            self.points.truncate(before);
+            return Err(err);
+        }
         self.frame_starts.push(self.points.len());
         self.centers.push(centers);
+        if let Some(gait) = &mut self.gait {
+            gait.push(0);
+        }
+        Ok(())
     }
 
-    /// Checks that the recording can be written and read back unchanged: offsets that start at 0,
-    /// never decrease and end at `points.len()`; finite points that are not no-points; one finite
-    /// centre row (and gait code 0-4, if any) per frame; segments inside the recording, ascending and
-    /// disjoint; no gait segments without gait codes. `Recording::default()` (no offsets at all)
-    /// counts as zero frames.
+    /// Checks the rules of [`Recording::from_parts`]. A `Recording` always passes: this is for
+    /// callers that want to assert it.
     pub fn validate(&self) -> Result<(), ErrorKind> {
         let bad = |what: String| Err(ErrorKind::Inconsistent(what));
         let starts = &self.frame_starts;
@@ -139,51 +280,76 @@ impl Recording {
                 !x.is_finite() || !y.is_finite() || is_no_point(x, y)
             });
             if let Some([x, y]) = point {
-                return bad(format!("frame {i} has the point ({x}, {y}); points must be finite and not 0,0 (padding)"));
+                return Err(point_error(i, *x, *y));
             }
         }
         if self.centers.len() != frames {
             return bad(format!(
-                "{} centre rows for {frames} frames",
+                "centers: {} centre rows for {frames} frames",
                 self.centers.len()
             ));
         }
-        if let Some(i) = self
-            .centers
-            .iter()
-            .position(|c| c.iter().any(|v| !v.is_finite()))
-        {
-            return bad(format!(
-                "frame {i} has a centre that is not finite ({:?})",
-                self.centers[i]
-            ));
+        for (i, c) in self.centers.iter().enumerate() {
+            check_centers(i, c)?;
         }
         match &self.gait {
-            Some(gait) if gait.len() != frames => {
-                return bad(format!("{} gait codes for {frames} frames", gait.len()))
-            }
-            Some(gait) => {
-                if let Some(&code) = gait
-                    .iter()
-                    .find(|&&c| c != 0 && GaitState::from_code(c).is_none())
-                {
-                    return Err(ErrorKind::GaitCode {
-                        code: i64::from(code),
-                    });
-                }
-            }
+            Some(gait) => check_gait(gait, frames)?,
             None if !self.gait_segments.is_empty() => {
-                return bad("gait segments without gait codes".into())
+                return bad("gait_segments without gait codes".into())
             }
             None => {}
         }
-        for list in [&self.segments, &self.gait_segments] {
-            for (k, &s) in list.iter().enumerate() {
-                check_range(s, frames, k.checked_sub(1).map(|p| (list[p], p + 1)))?;
-            }
-        }
-        Ok(())
+        check_list("segments", &self.segments, frames)?;
+        check_list("gait_segments", &self.gait_segments, frames)
     }
+}
+
+/// A point that a recording cannot hold.
+fn point_error(frame: usize, x: f32, y: f32) -> ErrorKind {
+    ErrorKind::Inconsistent(format!(
+        "points: frame {frame} has the point ({x}, {y}); points must be finite and not 0,0 (padding)"
+    ))
+}
+
+/// Finite centres of frame `frame`.
+fn check_centers(frame: usize, centers: &[f32; 4]) -> Result<(), ErrorKind> {
+    if centers.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Err(ErrorKind::Inconsistent(format!(
+        "centers: frame {frame} has a centre that is not finite ({centers:?})"
+    )))
+}
+
+/// One gait code (0-4) per frame.
+fn check_gait(codes: &[u8], frames: usize) -> Result<(), ErrorKind> {
+    if codes.len() != frames {
+        return Err(ErrorKind::Inconsistent(format!(
+            "gait: {} gait codes for {frames} frames",
+            codes.len()
+        )));
+    }
+    match codes
+        .iter()
+        .position(|&c| c != 0 && GaitState::from_code(c).is_none())
+    {
+        Some(i) => Err(ErrorKind::Inconsistent(format!(
+            "gait: frame {i}: {}",
+            ErrorKind::GaitCode {
+                code: i64::from(codes[i])
+            }
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Segments inside `frames` frames, ascending and disjoint; `field` names the list in the error.
+fn check_list(field: &str, list: &[Segment], frames: usize) -> Result<(), ErrorKind> {
+    for (k, &s) in list.iter().enumerate() {
+        check_range(s, frames, k.checked_sub(1).map(|p| (list[p], p + 1)))
+            .map_err(|e| ErrorKind::Inconsistent(format!("{field}: segment {}: {e}", k + 1)))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -194,11 +360,11 @@ mod tests {
     fn usable_gait_codes_keep_only_the_gait_segments() {
         let mut rec = Recording::new("r");
         for _ in 0..6 {
-            rec.push_frame([], [0.0; 4]);
+            rec.push_frame([], [0.0; 4]).unwrap();
         }
         assert_eq!(rec.usable_gait_codes(), vec![0; 6], "no gait codes at all");
-        rec.gait = Some(vec![1, 2, 3, 4, 1, 2]);
-        rec.gait_segments = vec![Segment { start: 1, end: 2 }, Segment { start: 4, end: 4 }];
+        let segments = vec![Segment { start: 1, end: 2 }, Segment { start: 4, end: 4 }];
+        rec.set_gait(vec![1, 2, 3, 4, 1, 2], segments).unwrap();
         assert_eq!(rec.usable_gait_codes(), vec![0, 2, 3, 0, 1, 0]);
     }
 }

@@ -42,12 +42,16 @@ impl Summary {
             recordings: 1,
             frames,
             frames_with_points: (0..frames).filter(|&i| recording.has_points(i)).count(),
-            segments: recording.segments.len(),
-            tracking_frames: recording.segments.iter().map(|s| s.len()).sum(),
-            gait_segments: recording.gait_segments.len(),
+            segments: recording.segments().len(),
+            tracking_frames: recording.segments().iter().map(|s| s.len()).sum(),
+            gait_segments: recording.gait_segments().len(),
             ..Summary::default()
         };
-        for i in recording.gait_segments.iter().flat_map(|s| s.start..=s.end) {
+        for i in recording
+            .gait_segments()
+            .iter()
+            .flat_map(|s| s.start..=s.end)
+        {
             if let Some(state) = recording.gait_state(i) {
                 s.gait_labelled_frames += 1;
                 s.gait_labelled_with_points += usize::from(recording.has_points(i));
@@ -108,11 +112,11 @@ mod tests {
             } else {
                 vec![]
             };
-            r.push_frame(points, [-0.1, 0.5, 0.1, 0.5]);
+            r.push_frame(points, [-0.1, 0.5, 0.1, 0.5]).unwrap();
         }
-        r.gait = Some(vec![0, 1, 2, 3, 4, 2]);
-        r.segments = vec![Segment { start: 0, end: 3 }];
-        r.gait_segments = vec![Segment { start: 0, end: 2 }, Segment { start: 4, end: 5 }];
+        let gait_segments = vec![Segment { start: 0, end: 2 }, Segment { start: 4, end: 5 }];
+        r.set_gait(vec![0, 1, 2, 3, 4, 2], gait_segments).unwrap();
+        r.set_segments(vec![Segment { start: 0, end: 3 }]).unwrap();
         r
     }
 
@@ -134,8 +138,7 @@ mod tests {
     #[test]
     fn totals_add_and_no_gait_has_no_shares() {
         let mut r = recording();
-        r.gait = None;
-        r.gait_segments.clear();
+        r.clear_gait();
         let without = Summary::of(&r);
         assert_eq!(without.gait_labelled_frames, 0);
         assert!(without

@@ -15,31 +15,28 @@ use std::path::Path;
 /// are printed in the shortest form that reads back as the same `f32`, so reading the folder gives
 /// an identical [`Recording`] (apart from `name`, which comes from the folder). Without gait codes,
 /// gait_states.csv and gait_valid.txt are not written and old copies are removed.
-///
-/// The recording is checked first ([`Recording::validate`]); nothing is written if it is
-/// inconsistent.
+/// A [`Recording`] keeps its rules, so every one can be written.
 pub fn write_recording(dir: impl AsRef<Path>, recording: &Recording) -> Result<(), DatasetError> {
     let dir = dir.as_ref();
-    recording
-        .validate()
-        .map_err(|kind| DatasetError::new(dir, None, kind))?;
     std::fs::create_dir_all(dir).map_err(|e| DatasetError::new(dir, None, e.into()))?;
 
     write_file(&dir.join(LASERPOINTS), |w| write_points(w, recording))?;
     write_file(&dir.join(CENTERS), |w| {
-        for [xr, yr, xl, yl] in &recording.centers {
+        for [xr, yr, xl, yl] in recording.centers() {
             writeln!(w, "{xr},{yr},{xl},{yl}")?;
         }
         Ok(())
     })?;
-    write_file(&dir.join(VALID), |w| write_segments(w, &recording.segments))?;
-    match &recording.gait {
+    write_file(&dir.join(VALID), |w| {
+        write_segments(w, recording.segments())
+    })?;
+    match recording.gait() {
         Some(gait) => {
             write_file(&dir.join(GAIT_STATES), |w| {
                 gait.iter().try_for_each(|code| writeln!(w, "{code}"))
             })?;
             write_file(&dir.join(GAIT_VALID), |w| {
-                write_segments(w, &recording.gait_segments)
+                write_segments(w, recording.gait_segments())
             })?;
         }
         None => {

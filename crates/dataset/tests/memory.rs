@@ -55,14 +55,15 @@ fn large_recording() -> Recording {
             let range = 0.3 + 0.001 * ((i + k) % 500) as f32;
             [-range * angle.cos(), range * angle.sin()]
         });
-        rec.push_frame(points, [-0.1, 0.5, 0.1, 0.5]);
+        rec.push_frame(points, [-0.1, 0.5, 0.1, 0.5]).unwrap();
     }
-    rec.gait = Some((0..FRAMES).map(|i| (i % 5) as u8).collect());
-    rec.segments = vec![Segment {
+    let all = vec![Segment {
         start: 0,
         end: FRAMES - 1,
     }];
-    rec.gait_segments = rec.segments.clone();
+    rec.set_gait((0..FRAMES).map(|i| (i % 5) as u8).collect(), all.clone())
+        .unwrap();
+    rec.set_segments(all).unwrap();
     rec
 }
 
@@ -86,13 +87,14 @@ fn reading_needs_about_the_size_of_the_data() {
 
     assert_eq!(rec.frames(), FRAMES);
     assert_eq!(rec.max_points(), max_points);
-    let data = rec.points.len() * 8 + rec.frame_starts.len() * 8 + rec.centers.len() * 16 + FRAMES;
+    let data =
+        rec.points().len() * 8 + rec.frame_starts().len() * 8 + rec.centers().len() * 16 + FRAMES;
     let padded = FRAMES * BEAMS * 8;
     eprintln!(
         "{FRAMES} frames, {} points, laserpoints.csv {file_bytes} bytes ({} per frame); data {} bytes per \
          frame; reading: peak growth {} bytes per frame ({:.3}x the data), retained {} per frame ({:.3}x); \
          a padded f32 array would take {} per frame",
-        rec.points.len(),
+        rec.points().len(),
         file_bytes / FRAMES,
         data / FRAMES,
         peak_growth / FRAMES,
@@ -123,7 +125,8 @@ fn reading_needs_about_the_size_of_the_data() {
     let peak_growth = PEAK.load(Relaxed) - before;
     let retained = LIVE.load(Relaxed) - before;
     let frames = rec.frames();
-    let data = rec.points.len() * 8 + rec.frame_starts.len() * 8 + rec.centers.len() * 16 + frames;
+    let data =
+        rec.points().len() * 8 + rec.frame_starts().len() * 8 + rec.centers().len() * 16 + frames;
     eprintln!(
         "p11_2.a: {frames} frames, data {} bytes per frame; peak growth {} ({:.3}x), retained {} ({:.3}x)",
         data / frames,

@@ -39,7 +39,7 @@ fn fixture_itself_reads() {
     write_fixture(dir.path(), None);
     let rec = read_recording(dir.path()).unwrap();
     assert_eq!(rec.frames(), 5);
-    assert_eq!(rec.frame_starts, [0, 0, 2, 5, 6, 6]);
+    assert_eq!(rec.frame_starts(), [0, 0, 2, 5, 6, 6]);
 }
 
 #[test]
@@ -99,8 +99,8 @@ fn nan_pairs_are_no_points() {
         )),
     );
     let rec = read_recording(dir.path()).unwrap();
-    assert_eq!(rec.points, [[0.1, 0.2]]);
-    assert_eq!(rec.frame_starts, [0, 0, 1, 1, 1, 1]);
+    assert_eq!(rec.points(), [[0.1, 0.2]]);
+    assert_eq!(rec.frame_starts(), [0, 0, 1, 1, 1, 1]);
 }
 
 #[test]
@@ -184,7 +184,7 @@ fn missing_files() {
     assert!(err.to_string().ends_with("file not found (gait_states.csv and gait_valid.txt come together, and the other one exists)"), "{err}");
     std::fs::remove_file(dir.path().join("gait_states.csv")).unwrap();
     let rec = read_recording(dir.path()).expect("both gait files absent is fine");
-    assert_eq!((rec.gait, rec.gait_segments.len()), (None, 0));
+    assert_eq!((rec.gait(), rec.gait_segments().len()), (None, 0));
     std::fs::remove_file(dir.path().join("valid.txt")).unwrap();
     let err = read_recording(dir.path()).unwrap_err();
     assert_eq!(err.path, dir.path().join("valid.txt"));

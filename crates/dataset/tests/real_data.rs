@@ -40,7 +40,7 @@ fn totals_match_the_published_counts() {
     assert_eq!(shares, ["19.0", "32.1", "18.1", "30.7"]);
     let p11_3 = recordings.iter().position(|r| r.name == "p11_3.a").unwrap();
     assert!(
-        recordings[p11_3].gait.is_none(),
+        recordings[p11_3].gait().is_none(),
         "p11_3.a has no gait_states.csv"
     );
     assert_eq!(summaries[p11_3].gait_labelled_frames, 0);
@@ -56,11 +56,11 @@ fn walker_frame_conventions_hold() {
     for rec in &recordings {
         let in_segments = |list: &[dataset::Segment], i: usize| list.iter().any(|s| s.contains(i));
         for i in 0..rec.frames() {
-            let [xr, _, xl, _] = rec.centers[i];
-            if in_segments(&rec.segments, i) {
+            let [xr, _, xl, _] = rec.centers()[i];
+            if in_segments(&rec.segments(), i) {
                 tracking += 1;
                 assert!(
-                    rec.centers[i] != [0.0; 4],
+                    rec.centers()[i] != [0.0; 4],
                     "{} frame {i}: tracking frame without centres",
                     rec.name
                 );
@@ -77,7 +77,7 @@ fn walker_frame_conventions_hold() {
                     rec.name
                 );
             }
-            if in_segments(&rec.gait_segments, i) && rec.gait_state(i).is_some() {
+            if in_segments(&rec.gait_segments(), i) && rec.gait_state(i).is_some() {
                 labelled += 1;
                 labelled_right_negative += usize::from(xr < 0.0);
             }
@@ -109,7 +109,7 @@ fn real_recordings_round_trip() {
         let back = read_recording(&folder).unwrap();
         assert_eq!(&back, rec, "{}", rec.name);
         let bits = |r: &Recording| {
-            r.points
+            r.points()
                 .iter()
                 .flatten()
                 .map(|v| v.to_bits())

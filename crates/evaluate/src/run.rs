@@ -100,7 +100,7 @@ pub fn evaluate(
     let mut owners = Vec::new();
     let mut segments: Vec<Vec<&[[f32; 2]]>> = Vec::new();
     for (r, (_, rec)) in recordings.iter().enumerate() {
-        for s in &rec.segments {
+        for s in rec.segments() {
             owners.push((r, *s));
             segments.push((s.start..=s.end).map(|i| rec.frame_points(i)).collect());
         }
@@ -116,7 +116,7 @@ pub fn evaluate(
         let rec = &recordings[*r].1;
         let tally = &mut tallies[*r];
         for (k, frame) in (seg.start..=seg.end).enumerate() {
-            let truth = &rec.centers[frame];
+            let truth = &rec.centers()[frame];
             let inside = [(truth[0], truth[1]), (truth[2], truth[3])]
                 .iter()
                 .all(|&(x, y)| {
@@ -136,8 +136,8 @@ pub fn evaluate(
         }
     }
     for (r, (_, rec)) in recordings.iter().enumerate() {
-        for s in &rec.gait_segments {
-            let logits = models.gait_logits(&rec.centers[s.start..=s.end])?;
+        for s in rec.gait_segments() {
+            let logits = models.gait_logits(&rec.centers()[s.start..=s.end])?;
             for (k, frame) in (s.start..=s.end).enumerate() {
                 let code = codes[r][frame];
                 if code > 0 {

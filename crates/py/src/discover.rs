@@ -1,6 +1,6 @@
 //! `find_recordings`: the recording folders under a folder (the `dataset` crate's one rule).
 
-use crate::errors::DatasetError;
+use crate::errors::{NoRecordings, Raise};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
@@ -8,17 +8,12 @@ use std::path::PathBuf;
 /// subfolders that do, sorted by name. Raises `DatasetError` when there is none.
 #[pyfunction]
 fn find_recordings(path: PathBuf) -> PyResult<Vec<PathBuf>> {
-    let found =
-        dataset::find_recordings(&path).map_err(|e| DatasetError::new_err(e.to_string()))?;
+    let found = dataset::find_recordings(&path).map_err(Raise::raise)?;
     if found
         .iter()
         .any(|p| !p.join(dataset::files::LASERPOINTS).is_file())
     {
-        return Err(DatasetError::new_err(format!(
-            "{}: no LTGAD recording here (no {} in it or its subfolders)",
-            path.display(),
-            dataset::files::LASERPOINTS
-        )));
+        return Err(NoRecordings(&path).raise());
     }
     Ok(found)
 }

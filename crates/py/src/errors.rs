@@ -1,8 +1,10 @@
-//! The `ltgad` exception hierarchy and the one mapping from Rust errors to it.
+//! The `ltgad` exception hierarchy and the one mapping from Rust errors to it ([`Raise`]).
 
 use pyo3::create_exception;
-use pyo3::exceptions::PyException;
+use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
+use pyo3::PyTypeInfo;
+use std::path::Path;
 
 create_exception!(
     ltgad,
@@ -43,11 +45,6 @@ create_exception!(
     "The inference runtime failed: no ONNX Runtime, models missing, corrupt or mismatched, bad input."
 );
 
-/// An inference-runtime error as a Python `ltgad.InferenceError`.
-pub fn runtime_error(err: infer::Error) -> PyErr {
-    InferenceError::new_err(err.to_string())
-}
-
 /// Adds the exception classes to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -60,7 +57,100 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-/// A label error of one frame, as a Python `LabelError`.
+/// A Rust error of the workspace as the Python exception of its kind: the binding's one mapping.
+/// Every `ltgad.LtgadError` raised carries `path` (a `pathlib.Path`, or None) and `line` (1-based,
+/// or None): the file and line the message names, for code that reacts to them.
+pub trait Raise {
+    /// The Python exception.
+    fn raise(self) -> PyErr;
+}
+
+/// An exception of type `T` with `message` and the `path` and `line` attributes.
+fn with_place<T: PyTypeInfo>(message: String, path: Option<&Path>, line: Option<usize>) -> PyErr {
+    Python::attach(|py| {
+        let err = PyErr::new::<T, _>(message);
+        let value = err.value(py);
+        // A fresh exception instance takes any attribute; should it not, the message still says
+        // where.
+        let _ = value.setattr("path", path.map(Path::to_path_buf));
+        let _ = value.setattr("line", line);
+        err
+    })
+}
+
+impl Raise for dataset::DatasetError {
+    fn raise(self) -> PyErr {
+        with_place::<DatasetError>(self.to_string(), Some(&self.path), self.line)
+    }
+}
+
+/// An in-memory recording called `name` that breaks the rules of `dataset::Recording`.
+pub struct InvalidRecording<'a>(pub &'a str, pub dataset::ErrorKind);
+
+impl Raise for InvalidRecording<'_> {
+    fn raise(self) -> PyErr {
+        with_place::<DatasetError>(format!("{:?}: {}", self.0, self.1), None, None)
+    }
+}
+
+/// A folder that holds no recording.
+pub struct NoRecordings<'a>(pub &'a Path);
+
+impl Raise for NoRecordings<'_> {
+    fn raise(self) -> PyErr {
+        let message = format!(
+            "{}: no LTGAD recording here (no {} in it or its subfolders)",
+            self.0.display(),
+            dataset::files::LASERPOINTS
+        );
+        with_place::<DatasetError>(message, Some(self.0), None)
+    }
+}
+
+impl Raise for walker::WalkerError {
+    fn raise(self) -> PyErr {
+        with_place::<SimulationError>(self.to_string(), None, None)
+    }
+}
+
+impl Raise for infer::Error {
+    fn raise(self) -> PyErr {
+        let path = match &self {
+            infer::Error::Io { path, .. }
+            | infer::Error::SpecSyntax { path, .. }
+            | infer::Error::SpecMismatch { path, .. } => Some(path.clone()),
+            _ => None,
+        };
+        with_place::<InferenceError>(self.to_string(), path.as_deref(), None)
+    }
+}
+
+impl Raise for &record::RecordError {
+    fn raise(self) -> PyErr {
+        use record::RecordError as E;
+        let path = match self {
+            E::Io { path, .. }
+            | E::Write { path, .. }
+            | E::Corrupt { path, .. }
+            | E::Truncated { path, .. }
+            | E::BadMessage { path, .. }
+            | E::BadMetadata { path, .. } => Some(path.as_path()),
+            E::Stopped(_) => None,
+        };
+        with_place::<RecordingError>(self.to_string(), path, None)
+    }
+}
+
+/// A label error of one frame, as a Python `LabelError` (with a `frame` attribute too).
 pub fn label_error(frame: usize, err: geom::LabelError) -> PyErr {
-    LabelError::new_err(format!("frame {frame}: {err}"))
+    let err = with_place::<LabelError>(format!("frame {frame}: {err}"), None, None);
+    Python::attach(|py| {
+        let _ = err.value(py).setattr("frame", frame);
+    });
+    err
+}
+
+/// A sensor model name the driver does not know, as a `ValueError`.
+pub fn unknown_sensor(err: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(err.to_string())
 }

@@ -1,7 +1,7 @@
 //! `scan_to_points`: raw Hokuyo ranges to walker-frame points, the runtime's own conversion.
 
+use crate::errors::unknown_sensor;
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 /// Points float64 (N, 2) in the walker frame, metres, of one scan of `sensor`: value `i` covers
@@ -21,7 +21,7 @@ fn scan_to_points<'py>(
     yaw: f64,
     offset: (f64, f64),
 ) -> PyResult<Bound<'py, PyAny>> {
-    let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let model = scip::Model::parse(sensor).map_err(unknown_sensor)?;
     let params = model.parameters();
     let geometry = geom::ScanGeometry::from(&params);
     let mounting = geom::Mounting {

@@ -1,7 +1,7 @@
 //! `read_mcap`: an MCAP recording of `ltgad run --record` as numpy arrays. The reading is the
 //! `record` crate's (the GIL is released meanwhile); this module only lays out the arrays.
 
-use crate::errors::RecordingError;
+use crate::errors::Raise;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -56,11 +56,9 @@ fn event_name(e: DiagnosticEvent) -> &'static str {
 #[pyfunction]
 #[pyo3(signature = (path, strict=false))]
 fn read_mcap<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Bound<'py, PyDict>> {
-    let c = py
-        .detach(|| read(&path))
-        .map_err(|e| RecordingError::new_err(e.to_string()))?;
+    let c = py.detach(|| read(&path)).map_err(|e| e.raise())?;
     if let (true, Some(e)) = (strict, &c.error) {
-        return Err(RecordingError::new_err(e.to_string()));
+        return Err(e.raise());
     }
     let n = c.scans.len();
     let width = c.scans.iter().map(|s| s.ranges_mm.len()).max().unwrap_or(0);

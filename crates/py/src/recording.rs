@@ -1,7 +1,7 @@
 //! `Recording`: an LTGAD recording as numpy arrays, and reading/writing recording folders.
 
 use crate::arrays::{frames_with_trailing, point_frames, Floats};
-use crate::errors::DatasetError;
+use crate::errors::{InvalidRecording, Raise};
 use dataset::{Recording as Inner, Segment};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -51,34 +51,23 @@ impl Recording {
         }
         let pv = points.values();
         let cv = centers.values();
-        let mut inner = Inner {
-            name,
-            ..Inner::default()
-        };
+        let invalid = |e| InvalidRecording(&name, e).raise();
+        let mut inner = Inner::new(name.clone());
         for f in 0..frames {
             let pts = pv[f * per_frame * 2..(f + 1) * per_frame * 2]
                 .chunks_exact(2)
                 .map(|p| [p[0] as f32, p[1] as f32]);
             let c = &cv[f * 4..f * 4 + 4];
-            inner.push_frame(pts, [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32]);
+            inner
+                .push_frame(pts, [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32])
+                .map_err(invalid)?;
         }
-        if let Some(g) = gait {
-            let codes = g.as_array().to_vec();
-            if codes.len() != frames {
-                return Err(PyValueError::new_err(format!(
-                    "gait has {} frames, points has {frames}",
-                    codes.len()
-                )));
-            }
-            inner.gait = Some(codes);
-        }
-        inner.segments = segments_from(segments);
-        inner.gait_segments = segments_from(gait_segments);
-        inner.validate().map_err(|e| {
-            DatasetError::new_err(format!("invalid recording {:?}: {e}", inner.name))
-        })?;
+        let mut parts = inner.into_parts();
+        parts.gait = gait.map(|g| g.as_array().to_vec());
+        parts.segments = segments_from(segments);
+        parts.gait_segments = segments_from(gait_segments);
         Ok(Recording {
-            inner,
+            inner: Inner::from_parts(parts).map_err(invalid)?,
             leg_hits: None,
         })
     }
@@ -115,7 +104,7 @@ impl Recording {
     fn point_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         let n: Vec<i64> = self
             .inner
-            .frame_starts
+            .frame_starts()
             .windows(2)
             .map(|w| (w[1] - w[0]) as i64)
             .collect();
@@ -125,9 +114,9 @@ impl Recording {
     /// Leg centres float32 (F, 4) = (x_right, y_right, x_left, y_left); zeros where unlabelled.
     #[getter]
     fn centers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let flat: Vec<f32> = self.inner.centers.iter().flatten().copied().collect();
+        let flat: Vec<f32> = self.inner.centers().iter().flatten().copied().collect();
         Ok(PyArray1::from_vec(py, flat)
-            .reshape([self.inner.centers.len(), 4])?
+            .reshape([self.inner.centers().len(), 4])?
             .into_any())
     }
 
@@ -135,21 +124,20 @@ impl Recording {
     #[getter]
     fn gait<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
         self.inner
-            .gait
-            .as_ref()
-            .map(|g| PyArray1::from_vec(py, g.clone()).into_any())
+            .gait()
+            .map(|g| PyArray1::from_vec(py, g.to_vec()).into_any())
     }
 
     /// Tracking segments (valid.txt) as inclusive (start, end) pairs.
     #[getter]
     fn segments(&self) -> Vec<(usize, usize)> {
-        segments_to(&self.inner.segments)
+        segments_to(self.inner.segments())
     }
 
     /// Segments with usable gait labels (gait_valid.txt) as inclusive (start, end) pairs.
     #[getter]
     fn gait_segments(&self) -> Vec<(usize, usize)> {
-        segments_to(&self.inner.gait_segments)
+        segments_to(self.inner.gait_segments())
     }
 
     /// Per frame the laser points on the (right, left) leg, uint16 (F, 2), 0 where a leg is hidden;
@@ -176,9 +164,9 @@ impl Recording {
             "Recording(name={:?}, frames={}, points={}, segments={}, gait={})",
             self.inner.name,
             self.inner.frames(),
-            self.inner.points.len(),
-            self.inner.segments.len(),
-            self.inner.gait.is_some()
+            self.inner.points().len(),
+            self.inner.segments().len(),
+            self.inner.gait().is_some()
         )
     }
 }
@@ -188,7 +176,7 @@ impl Recording {
 fn read_recording(py: Python<'_>, path: PathBuf) -> PyResult<Recording> {
     let inner = py
         .detach(|| dataset::read_recording(&path))
-        .map_err(|e| DatasetError::new_err(e.to_string()))?;
+        .map_err(Raise::raise)?;
     Ok(Recording {
         inner,
         leg_hits: None,
@@ -199,7 +187,7 @@ fn read_recording(py: Python<'_>, path: PathBuf) -> PyResult<Recording> {
 #[pyfunction]
 fn write_recording(py: Python<'_>, path: PathBuf, recording: &Recording) -> PyResult<()> {
     py.detach(|| dataset::write_recording(&path, &recording.inner))
-        .map_err(|e| DatasetError::new_err(e.to_string()))
+        .map_err(Raise::raise)
 }
 
 /// Adds the class and functions to the module.

@@ -2,7 +2,7 @@
 //! by frame or over a whole recording in batch mode, with its recurrent state readable and
 //! settable. The GIL is released while the models run.
 
-use crate::errors::runtime_error;
+use crate::errors::{unknown_sensor, Raise};
 use crate::recording::Recording;
 use infer::{
     Frame, Models, Pipeline, PipelineConfig, RecurrentState, RuntimeOptions, ScanInput, State,
@@ -138,10 +138,10 @@ impl Tracker {
                 .flatten()
         });
         let options = RuntimeOptions { library };
-        let dir = infer::resolve_models_dir(models.as_deref()).map_err(runtime_error)?;
+        let dir = infer::resolve_models_dir(models.as_deref()).map_err(Raise::raise)?;
         let loaded = py
             .detach(|| Models::load(&dir, &options))
-            .map_err(runtime_error)?;
+            .map_err(Raise::raise)?;
         let config = PipelineConfig {
             mounting: geom::Mounting {
                 upside_down,
@@ -151,7 +151,7 @@ impl Tracker {
             ..PipelineConfig::default()
         };
         Ok(Tracker {
-            pipeline: Pipeline::new(loaded, config).map_err(runtime_error)?,
+            pipeline: Pipeline::new(loaded, config).map_err(Raise::raise)?,
             dir,
             options,
             next_ms: 0,
@@ -182,7 +182,7 @@ impl Tracker {
         let pipeline = &mut self.pipeline;
         let frame = py
             .detach(|| pipeline.push_points(&pts, t, 0).copied())
-            .map_err(runtime_error)?;
+            .map_err(Raise::raise)?;
         self.with_outputs(py, &frame)
     }
 
@@ -199,7 +199,7 @@ impl Tracker {
         first_step: Option<u32>,
         cluster: u32,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let model = scip::Model::parse(sensor).map_err(unknown_sensor)?;
         let params = model.parameters();
         let geometry = geom::ScanGeometry::from(&params);
         let ranges: Vec<u32> = ranges_mm
@@ -228,7 +228,7 @@ impl Tracker {
         let pipeline = &mut self.pipeline;
         let frame = py
             .detach(|| pipeline.push_scan(&geometry, &scan).copied())
-            .map_err(runtime_error)?;
+            .map_err(Raise::raise)?;
         self.with_outputs(py, &frame)
     }
 
@@ -260,7 +260,7 @@ impl Tracker {
             tracker: state_from(value, "tracker")?,
             gait: state_from(value, "gait")?,
         };
-        self.pipeline.set_state(state).map_err(runtime_error)
+        self.pipeline.set_state(state).map_err(Raise::raise)
     }
 
     /// The model spec (`model-spec.json`) as a dict.
@@ -289,7 +289,7 @@ impl Tracker {
         let per_segment = py
             .detach(|| {
                 let segments: Vec<Vec<&[[f32; 2]]>> = rec
-                    .segments
+                    .segments()
                     .iter()
                     .map(|s| (s.start..=s.end).map(|i| rec.frame_points(i)).collect())
                     .collect();
@@ -315,7 +315,7 @@ impl Tracker {
                         .collect::<Vec<_>>(),
                 )
             })
-            .map_err(runtime_error)?;
+            .map_err(Raise::raise)?;
         let n = rec.frames();
         let mut decoded = vec![f32::NAN; n * 4];
         let mut centers = vec![f64::NAN; n * 4];
@@ -326,7 +326,7 @@ impl Tracker {
         let mut probabilities = vec![f32::NAN; n * 4];
         let mut logits = vec![f32::NAN; n * 4];
         let mut segment = vec![-1i64; n];
-        for (s, (frames, seg_logits)) in rec.segments.iter().zip(&per_segment) {
+        for (s, (frames, seg_logits)) in rec.segments().iter().zip(&per_segment) {
             for (k, f) in frames.iter().enumerate() {
                 let i = s.start + k;
                 decoded[4 * i..4 * i + 4].copy_from_slice(&f.decoded);
@@ -393,9 +393,7 @@ impl Tracker {
             .map(|r| [r[0], r[1], r[2], r[3]])
             .collect();
         let models = self.pipeline.models_mut();
-        let logits = py
-            .detach(|| models.gait_logits(&c))
-            .map_err(runtime_error)?;
+        let logits = py.detach(|| models.gait_logits(&c)).map_err(Raise::raise)?;
         let n = logits.len();
         let flat: Vec<f32> = logits.into_iter().flatten().collect();
         Ok(PyArray1::from_vec(py, flat).reshape([n, 4])?.into_any())

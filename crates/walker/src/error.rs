@@ -37,6 +37,9 @@ pub enum WalkerError {
         /// The time of the previous scan.
         previous_ms: f64,
     },
+    /// The simulation produced a frame an LTGAD recording cannot hold (a simulator bug).
+    #[error("the simulated recording is invalid: {0}")]
+    Recording(String),
 }
 
 /// Checks that `value` lies in `[lo, hi]` (and is finite).

@@ -13,7 +13,7 @@
 //! use walker::{simulate, Options, Walk};
 //! let sim = simulate(&Options { frames: 40, seed: 7, ..Options::default() }).unwrap();
 //! assert_eq!(sim.recording.frames(), 40);
-//! assert!(sim.recording.centers.iter().all(|c| c[0] < c[2] + 0.5));
+//! assert!(sim.recording.centers().iter().all(|c| c[0] < c[2] + 0.5));
 //!
 //! let mut walk = Walk::new(&Options::default()).unwrap();
 //! let mut ranges = vec![0u32; walk.beam_count()]; // 682 for the UBG-04LX-F01

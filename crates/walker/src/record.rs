@@ -37,55 +37,51 @@ pub fn simulate(options: &Options) -> Result<Simulated, WalkerError> {
     let mounting = *walk.mounting();
     let mut ranges = vec![0u32; walk.beam_count()];
     let mut scan_points = Vec::with_capacity(walk.beam_count());
-    let mut recording = Recording {
-        name: format!("walker-{}-seed{}", options.model.name(), options.seed),
-        points: Vec::with_capacity(n * 40),
-        frame_starts: Vec::with_capacity(n + 1),
-        centers: Vec::with_capacity(n),
-        gait: Some(Vec::with_capacity(n)),
-        segments: vec![Segment {
-            start: 0,
-            end: n - 1,
-        }],
-        gait_segments: vec![Segment {
-            start: 0,
-            end: n - 1,
-        }],
-    };
+    let mut recording = Recording::new(format!(
+        "walker-{}-seed{}",
+        options.model.name(),
+        options.seed
+    ));
+    let mut codes = Vec::with_capacity(n);
     let mut sim = Simulated {
         recording: Recording::default(),
         hidden: Vec::with_capacity(n),
         leg_points: Vec::with_capacity(n),
         true_centres: Vec::with_capacity(n),
     };
-    let gait = recording.gait.as_mut().expect("created with gait labels");
-    recording.frame_starts.push(0);
     for _ in 0..n {
         let truth = walk.next_scan(&mut ranges)?;
         scan_points.clear();
         geometry.points_into(&mounting, walk.first_step(), 1, &ranges, &mut scan_points);
-        let keep = |p: &&[f64; 2]| {
-            !geom::is_no_point(p[0], p[1])
-                && (!options.crop_to_box || options.bbox.contains_with_margin(p[0], p[1], 0.0))
+        let inside = |p: &&[f64; 2]| {
+            !options.crop_to_box || options.bbox.contains_with_margin(p[0], p[1], 0.0)
         };
-        recording.points.extend(
-            scan_points
-                .iter()
-                .filter(keep)
-                .map(|p| [p[0] as f32, p[1] as f32]),
-        );
-        recording.frame_starts.push(recording.points.len());
+        let points = scan_points
+            .iter()
+            .filter(inside)
+            .map(|p| [p[0] as f32, p[1] as f32]);
         recording
-            .centers
-            .push(truth.labels.to_array().map(|v| v as f32));
-        gait.push(truth.state.code());
+            .push_frame(points, truth.labels.to_array().map(|v| v as f32))
+            .map_err(invalid)?;
+        codes.push(truth.state.code());
         sim.hidden.push(truth.hidden());
         sim.leg_points.push(truth.leg_points);
         sim.true_centres
             .push(truth.centres.to_array().map(|v| v as f32));
     }
+    let all = Segment {
+        start: 0,
+        end: n - 1,
+    };
+    recording.set_gait(codes, vec![all]).map_err(invalid)?;
+    recording.set_segments(vec![all]).map_err(invalid)?;
     sim.recording = recording;
     Ok(sim)
+}
+
+/// A simulated frame the recording refuses (a simulator bug, reported instead of written).
+fn invalid(kind: dataset::ErrorKind) -> WalkerError {
+    WalkerError::Recording(kind.to_string())
 }
 
 #[cfg(test)]
@@ -106,7 +102,7 @@ mod tests {
         })
         .unwrap();
         assert_eq!(one.recording.frames(), 1);
-        assert_eq!(one.recording.segments, vec![Segment { start: 0, end: 0 }]);
+        assert_eq!(one.recording.segments(), vec![Segment { start: 0, end: 0 }]);
         assert!(!one.recording.frame_points(0).is_empty());
     }
 }

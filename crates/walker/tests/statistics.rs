@@ -4,7 +4,7 @@ use geom::GaitState;
 use walker::{simulate, Options, Simulated, Span, Walk};
 
 fn shares(sim: &Simulated) -> [f64; 4] {
-    let gait = sim.recording.gait.as_ref().unwrap();
+    let gait = sim.recording.gait().unwrap();
     let mut counts = [0usize; 4];
     for &code in gait {
         counts[GaitState::from_code(code).expect("codes 1-4 only").index()] += 1;
@@ -54,7 +54,7 @@ fn swinging_legs_move_towards_the_laser() {
         ..Options::clean()
     })
     .unwrap();
-    let gait = sim.recording.gait.as_ref().unwrap();
+    let gait = sim.recording.gait().unwrap();
     let c = &sim.true_centres;
     let (mut right_swing, mut left_swing) = ([0.0f64; 2], [0.0f64; 2]);
     for i in 1..c.len() {
@@ -174,8 +174,8 @@ fn same_seed_same_walk_other_seed_other_walk() {
     let (a, b) = (simulate(&o).unwrap(), simulate(&o).unwrap());
     assert_eq!(a, b);
     let c = simulate(&Options { seed: 100, ..o }).unwrap();
-    assert_ne!(a.recording.points, c.recording.points);
-    assert_ne!(a.recording.centers, c.recording.centers);
+    assert_ne!(a.recording.points(), c.recording.points());
+    assert_ne!(a.recording.centers(), c.recording.centers());
 }
 
 #[test]
@@ -190,7 +190,7 @@ fn labels_stay_in_the_box_and_the_right_leg_on_the_right() {
         let sim = simulate(&o).unwrap();
         let r = &sim.recording;
         let mut mean_x = [0.0f64; 2];
-        for c in &r.centers {
+        for c in r.centers() {
             for leg in 0..2 {
                 let (x, y) = (f64::from(c[2 * leg]), f64::from(c[2 * leg + 1]));
                 assert!(
@@ -226,21 +226,21 @@ fn frames_segments_and_crop() {
     let sim = simulate(&o).unwrap();
     let r = &sim.recording;
     assert_eq!(r.frames(), 777);
-    assert_eq!(r.frame_starts.len(), 778);
+    assert_eq!(r.frame_starts().len(), 778);
     assert_eq!(
-        (
-            r.centers.len(),
-            r.gait.as_ref().unwrap().len(),
-            sim.hidden.len()
-        ),
+        (r.centers().len(), r.gait().unwrap().len(), sim.hidden.len()),
         (777, 777, 777)
     );
     assert_eq!(
-        (r.segments.len(), r.segments[0].start, r.segments[0].end),
+        (
+            r.segments().len(),
+            r.segments()[0].start,
+            r.segments()[0].end
+        ),
         (1, 0, 776)
     );
-    assert_eq!(r.gait_segments, r.segments);
-    assert!(r.points.iter().all(|p| o.bbox.contains_with_margin(
+    assert_eq!(r.gait_segments(), r.segments());
+    assert!(r.points().iter().all(|p| o.bbox.contains_with_margin(
         f64::from(p[0]),
         f64::from(p[1]),
         0.0
@@ -251,10 +251,10 @@ fn frames_segments_and_crop() {
     })
     .unwrap();
     assert!(
-        all.recording.points.len() > r.points.len() + 777 * 50,
+        all.recording.points().len() > r.points().len() + 777 * 50,
         "walls and far clutter kept"
     );
-    assert_eq!(all.recording.centers, r.centers);
+    assert_eq!(all.recording.centers(), r.centers());
 }
 
 #[test]
@@ -298,7 +298,7 @@ fn trails_and_clutter_put_points_away_from_the_legs() {
                 }
             }
         }
-        far as f64 / sim.recording.points.len() as f64
+        far as f64 / sim.recording.points().len() as f64
     };
     let clean = Options {
         frames: 2000,
@@ -346,7 +346,7 @@ fn any_mounting_puts_the_points_on_the_legs() {
     }
     assert!(n > 500 * 40, "{n} points");
     // Labels point towards the laser at its mounted position.
-    for (c, t) in sim.recording.centers.iter().zip(&sim.true_centres) {
+    for (c, t) in sim.recording.centers().iter().zip(&sim.true_centres) {
         let to_laser = |x: f32, y: f32| (x - 0.02).hypot(y + 0.05);
         let offset = o.centre_offset as f32;
         assert!((to_laser(t[0], t[1]) - to_laser(c[0], c[1]) - offset).abs() < 1e-4);

@@ -122,7 +122,7 @@ pub fn run(args: Args) -> Result<()> {
     let hidden = sim.hidden.iter().filter(|h| h[0] || h[1]).count();
     println!(
         "wrote {frames} frames ({} points, {:.1} % of frames with a hidden leg, {}) to {}",
-        sim.recording.points.len(),
+        sim.recording.points().len(),
         100.0 * hidden as f64 / frames as f64,
         options.model.name(),
         args.out.display()

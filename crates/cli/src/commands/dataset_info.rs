@@ -32,7 +32,7 @@ pub fn run(args: Args) -> Result<()> {
         rows.push((
             recording.name.clone(),
             dir,
-            recording.gait.is_some(),
+            recording.gait().is_some(),
             Summary::of(&recording),
         ));
     }

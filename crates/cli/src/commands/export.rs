@@ -72,17 +72,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .iter()
                     .filter(|p| bbox.contains_with_margin(p[0], p[1], 0.0))
                     .map(|p| [p[0] as f32, p[1] as f32]);
-                rec.push_frame(inside, [0.0; 4]);
+                rec.push_frame(inside, [0.0; 4])?;
                 codes.push(0);
             }
             Ok(Entry::Prediction(p)) => {
-                let Some(last) = rec.centers.last_mut() else {
+                let (Some(last), Some(code)) = (rec.frames().checked_sub(1), codes.last_mut())
+                else {
                     continue;
                 };
                 let finite = |v: f64| if v.is_finite() { v as f32 } else { 0.0 };
                 let (r, l) = (p.legs.right, p.legs.left);
-                *last = [finite(r.x), finite(r.y), finite(l.x), finite(l.y)];
-                *codes.last_mut().expect("a code per frame") = p.gait.phase.code();
+                rec.set_frame_centers(last, [finite(r.x), finite(r.y), finite(l.x), finite(l.y)])?;
+                *code = p.gait.phase.code();
                 predictions += 1;
             }
             Ok(Entry::Diagnostics(d))
@@ -104,7 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let frames = rec.frames();
     starts.push(frames);
-    rec.segments = starts
+    let segments: Vec<Segment> = starts
         .windows(2)
         .filter(|w| w[1] > w[0])
         .map(|w| Segment {
@@ -113,15 +114,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
         .collect();
     if predictions > 0 {
-        rec.gait = Some(codes);
-        rec.gait_segments = rec.segments.clone();
+        rec.set_gait(codes, segments.clone())?;
     }
+    rec.set_segments(segments)?;
     dataset::write_recording(&args.dir, &rec)
         .with_context(|| format!("writing {}", args.dir.display()))?;
     println!(
         "exported {frames} scans ({} points in the box, {predictions} predictions, {} segments) to {}",
-        rec.points.len(),
-        rec.segments.len(),
+        rec.points().len(),
+        rec.segments().len(),
         args.dir.display()
     );
     match ended {

@@ -65,7 +65,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for i in 0..rec.frames() {
         let host_ns = start_ns + i as u64 * period_ns;
         let sensor_ms = (i as u64 * period_ns) / 1_000_000;
-        if i > 0 && rec.segments.iter().any(|s| s.start == i) {
+        if i > 0 && rec.segments().iter().any(|s| s.start == i) {
             sink.diagnostics(&Diagnostics {
                 timestamp_ms: sensor_ms,
                 host_time_ns: host_ns,

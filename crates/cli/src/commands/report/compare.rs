@@ -59,7 +59,7 @@ pub fn compare(
     let annotated: Vec<Sample> = frames
         .iter()
         .map(|f| {
-            let c = rec.centers[f.frame].map(f64::from);
+            let c = rec.centers()[f.frame].map(f64::from);
             let legs = if c == [0.0; 4] { [f64::NAN; 4] } else { c };
             Sample {
                 legs,

@@ -188,7 +188,7 @@ pub fn walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
     let raster = Raster::default();
     let mut segments: Vec<Vec<&[[f32; 2]]>> = Vec::new();
     for (_, rec) in &recordings {
-        for s in &rec.segments {
+        for s in rec.segments() {
             segments.push((s.start..=s.end).map(|i| rec.frame_points(i)).collect());
         }
     }
@@ -205,7 +205,7 @@ pub fn walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
     for (path, rec) in &recordings {
         let mut frames = Vec::new();
         let mut probabilities = Vec::new();
-        for (k, s) in rec.segments.iter().enumerate() {
+        for (k, s) in rec.segments().iter().enumerate() {
             let (track, points) = tracks.next().expect("one track per segment");
             let per_frame = infer::frames_of(
                 &track,
@@ -244,10 +244,10 @@ pub fn walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
         let quality = quality_of(
             &frames,
             rec.frames(),
-            rec.segments.len().saturating_sub(1),
+            rec.segments().len().saturating_sub(1),
             (rec.frames() - frames.len()) as f64 * settings.period_s,
         );
-        let vs_annotations = match &rec.gait {
+        let vs_annotations = match rec.gait() {
             Some(_) => Some(compare(rec, &frames, &probabilities, settings)?),
             None => None,
         };
