@@ -1,8 +1,8 @@
 //! What a simulated sensor looks at: a static room, or a user walking behind the walker.
 
-use hokuyo_sim::{RangeSource, StaticRoom};
-use scip::{Model, Parameters};
-use walker::{Options, Walk};
+use hokuyo_sim::{RangeSource, StaticRoom, WalkerSource};
+use scip::Model;
+use walker::Options;
 
 /// The scenes the simulated laser can look at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -11,26 +11,6 @@ pub enum Scene {
     Room,
     /// A user walking behind the walker (the walker simulator), shins at laser height.
     Walker,
-}
-
-/// Serves a [`Walk`] to the simulated sensor: one simulated scan per sensor scan, placed at steps
-/// `AMIN..=AMAX` of the sensor's layout.
-struct WalkerSource {
-    walk: Walk,
-    scan: Vec<u32>,
-}
-
-impl RangeSource for WalkerSource {
-    fn ranges(&mut self, t_ms: u64, _params: &Parameters, out: &mut [u32]) {
-        out.fill(0);
-        let first = self.walk.first_step() as usize;
-        // Times only increase, and the buffer has the walk's beam count, so this cannot fail; a
-        // scan of no returns is the safe answer should it ever.
-        if self.walk.scan_at(t_ms as f64, &mut self.scan).is_ok() {
-            let n = self.scan.len().min(out.len().saturating_sub(first));
-            out[first..first + n].copy_from_slice(&self.scan[..n]);
-        }
-    }
 }
 
 /// The range source of a scene for a sensor `model`; `seed` and `occlusions` shape the walk.
@@ -50,9 +30,7 @@ pub fn range_source(
                 ..Options::default()
             };
             options.heading.occlusions = occlusions;
-            let walk = Walk::new(&options)?;
-            let scan = vec![0; walk.beam_count()];
-            Box::new(WalkerSource { walk, scan })
+            Box::new(WalkerSource::new(&options)?)
         }
     })
 }
@@ -62,22 +40,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn walker_scene_puts_legs_in_front_of_the_laser() {
+    fn each_scene_serves_its_own_ranges() {
         let model = Model::Ubg04lxF01;
         let params = model.parameters();
-        let mut source = range_source(Scene::Walker, model, 3, false).unwrap();
-        let mut out = vec![0u32; params.amax as usize + 1];
-        source.ranges(0, &params, &mut out);
-        assert!(
-            out[..params.amin as usize].iter().all(|&r| r == 0),
-            "steps below AMIN stay empty"
-        );
-        // The shins stand 0.3-0.9 m in front of the laser, around step AFRT.
-        let ahead = &out[params.afrt as usize - 40..params.afrt as usize + 40];
-        let near = ahead.iter().filter(|&&r| (250..1000).contains(&r)).count();
-        assert!(near >= 10, "only {near} returns from the legs");
-        let mut later = vec![0u32; out.len()];
-        source.ranges(500, &params, &mut later);
-        assert_ne!(out, later, "the user moves");
+        let scan = |scene| {
+            let mut source = range_source(scene, model, 3, false).unwrap();
+            let mut out = vec![0u32; params.amax as usize + 1];
+            source.ranges(0, &params, &mut out);
+            out
+        };
+        let mut room = vec![0u32; params.amax as usize + 1];
+        StaticRoom::default().ranges(0, &params, &mut room);
+        assert_eq!(scan(Scene::Room), room);
+        let mut walker = vec![0u32; room.len()];
+        let options = Options {
+            model,
+            seed: 3,
+            crop_to_box: false,
+            ..Options::default()
+        };
+        WalkerSource::new(&options)
+            .unwrap()
+            .ranges(0, &params, &mut walker);
+        assert_eq!(scan(Scene::Walker), walker);
+        assert_ne!(room, walker);
     }
 }

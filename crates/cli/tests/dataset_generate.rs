@@ -85,6 +85,11 @@ fn generates_a_readable_labelled_recording() {
         .count();
     let hidden = sim.hidden.iter().filter(|h| h[0] || h[1]).count();
     assert_eq!(hidden_rows, hidden);
+    assert_eq!(
+        walker::read_truth(&dir.join(walker::TRUTH_FILE)).unwrap(),
+        walker::truth::truth_rows(&sim),
+        "the truth file holds the simulation's true centres and leg points"
+    );
 }
 
 #[test]

@@ -32,6 +32,7 @@ mod serve;
 mod source;
 mod tcp;
 mod timer;
+mod walker_source;
 
 pub use config::{Faults, SimConfig};
 pub use error::SimError;
@@ -43,3 +44,4 @@ pub use serve::{serve_connection, Ended, Shutdown, SimThread, POLL_INTERVAL};
 pub use source::{intensity_for_range, RangeSource, StaticRoom};
 pub use tcp::{serve_tcp, TcpServer};
 pub use timer::{SensorTimer, TIMER_MODULUS};
+pub use walker_source::WalkerSource;

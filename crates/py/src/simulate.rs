@@ -1,11 +1,11 @@
 //! `simulate`: labelled walks from the walker simulator.
 
-use crate::errors::SimulationError;
+use crate::errors::{unknown_sensor, Raise};
 use crate::recording::Recording;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use walker::{ClutterOptions, Options, Span};
+use walker::Settings;
 
 /// The keyword options `simulate` understands, each with what it sets.
 const OPTIONS: &[(&str, &str)] = &[
@@ -33,6 +33,14 @@ const OPTIONS: &[(&str, &str)] = &[
         "float: swing-time asymmetry of the gait (0 symmetric)",
     ),
     (
+        "cadence_spm",
+        "float: a fixed mean cadence, steps per minute",
+    ),
+    (
+        "cadence_variation",
+        "float: relative spread of the cadence within the walk",
+    ),
+    (
         "margin",
         "float: how far inside the box labelled centres stay, metres",
     ),
@@ -42,42 +50,20 @@ const OPTIONS: &[(&str, &str)] = &[
     ),
 ];
 
-fn apply(options: &mut Options, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+fn apply(settings: &mut Settings, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
     match key {
-        "clean" => {
-            if value.extract::<bool>()? {
-                let keep = (
-                    options.frames,
-                    options.seed,
-                    options.model,
-                    options.heading.occlusions,
-                );
-                *options = Options::clean();
-                (
-                    options.frames,
-                    options.seed,
-                    options.model,
-                    options.heading.occlusions,
-                ) = keep;
-            }
-        }
-        "stance_fraction" => options.gait.stance_fraction = value.extract()?,
-        "centre_offset" => options.centre_offset = value.extract()?,
-        "noise_sigma" => options.laser.sigma = value.extract()?,
-        "drop_probability" => options.laser.drop_probability = value.extract()?,
-        "trails" => {
-            options.laser.trails = value.extract::<bool>()?.then(Default::default);
-        }
-        "clutter" => {
-            options.clutter = if value.extract()? {
-                ClutterOptions::default()
-            } else {
-                ClutterOptions::NONE
-            };
-        }
-        "asymmetry" => options.gait.asymmetry = Span::fixed(value.extract()?),
-        "margin" => options.margin = value.extract()?,
-        "crop_to_box" => options.crop_to_box = value.extract()?,
+        "clean" => settings.clean = value.extract()?,
+        "stance_fraction" => settings.stance_fraction = Some(value.extract()?),
+        "centre_offset" => settings.centre_offset = Some(value.extract()?),
+        "noise_sigma" => settings.noise_sigma = Some(value.extract()?),
+        "drop_probability" => settings.drop_probability = Some(value.extract()?),
+        "trails" => settings.trails = Some(value.extract()?),
+        "clutter" => settings.clutter = Some(value.extract()?),
+        "asymmetry" => settings.asymmetry = Some(value.extract()?),
+        "cadence_spm" => settings.cadence_spm = Some(value.extract()?),
+        "cadence_variation" => settings.cadence_variation = Some(value.extract()?),
+        "margin" => settings.margin = Some(value.extract()?),
+        "crop_to_box" => settings.crop_to_box = Some(value.extract()?),
         other => {
             let known: Vec<String> = OPTIONS
                 .iter()
@@ -95,41 +81,40 @@ fn apply(options: &mut Options, key: &str, value: &Bound<'_, PyAny>) -> PyResult
 /// A labelled walk from the walker simulator, deterministic by seed.
 ///
 /// Options: clean, stance_fraction, centre_offset, noise_sigma, drop_probability, trails, clutter,
-/// asymmetry, margin, crop_to_box (see the error of an unknown option for what each does).
+/// asymmetry, cadence_spm, cadence_variation, margin, crop_to_box (see the error of an unknown
+/// option for what each does); unset ones keep the simulator's defaults (`walker::Settings`).
+/// `sensor` None is the simulator's default model.
 /// The result carries `leg_hits`: laser points on each leg per frame (0 = hidden).
 #[pyfunction]
-#[pyo3(signature = (frames, seed=0, sensor="UBG-04LX-F01", occlusions=false, **options))]
+#[pyo3(signature = (frames, seed=0, sensor=None, occlusions=false, **options))]
 fn simulate(
     py: Python<'_>,
     frames: usize,
     seed: u64,
-    sensor: &str,
+    sensor: Option<&str>,
     occlusions: bool,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Recording> {
-    let model = scip::Model::parse(sensor).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let mut opts = Options {
-        frames,
+    let model = sensor
+        .map(scip::Model::parse)
+        .transpose()
+        .map_err(unknown_sensor)?;
+    let mut settings = Settings {
+        frames: Some(frames),
         seed,
         model,
-        ..Options::default()
+        occlusions,
+        ..Settings::default()
     };
-    opts.heading.occlusions = occlusions;
     if let Some(dict) = options {
-        // `clean` replaces the whole set-up, so it goes first.
-        if let Some(v) = dict.get_item("clean")? {
-            apply(&mut opts, "clean", &v)?;
-        }
         for (k, v) in dict.iter() {
-            let key: String = k.extract()?;
-            if key != "clean" {
-                apply(&mut opts, &key, &v)?;
-            }
+            apply(&mut settings, &k.extract::<String>()?, &v)?;
         }
     }
+    let opts = settings.options().map_err(Raise::raise)?;
     let sim = py
         .detach(|| walker::simulate(&opts))
-        .map_err(|e| SimulationError::new_err(e.to_string()))?;
+        .map_err(Raise::raise)?;
     Ok(Recording {
         inner: sim.recording,
         leg_hits: Some(sim.leg_points),

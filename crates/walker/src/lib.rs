@@ -30,8 +30,10 @@ mod laser;
 pub mod options;
 pub mod record;
 mod scene;
+pub mod settings;
 mod shape;
 mod span;
+pub mod truth;
 pub mod walk;
 mod wander;
 
@@ -43,4 +45,6 @@ pub use options::{
     TrailOptions,
 };
 pub use record::{simulate, Simulated};
+pub use settings::Settings;
+pub use truth::{read_truth, write_truth, TruthError, TruthRow, TRUTH_FILE};
 pub use walk::{Truth, Walk};

@@ -4,12 +4,8 @@
 
 use anyhow::{Context, Result};
 use scip::Model;
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use walker::{simulate, ClutterOptions, Options, Simulated, Span};
-
-/// File written by `--truth`, one row per frame.
-pub const TRUTH_FILE: &str = "walker_truth.csv";
+use std::path::PathBuf;
+use walker::{simulate, Options, Settings};
 
 /// Options.
 #[derive(Debug, clap::Args)]
@@ -24,32 +20,35 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Sensor model: URG-04LX, UBG-04LX-F01, UTM-30LX or UST-10LX (beams, field, period).
-    #[arg(long, default_value = "UBG-04LX-F01")]
-    pub sensor: Model,
+    /// Default: the simulator's (UBG-04LX-F01).
+    #[arg(long)]
+    pub sensor: Option<Model>,
     /// Keep the walking direction where one leg hides the other at every step.
     #[arg(long)]
     pub occlusions: bool,
-    /// Share of the gait cycle each leg spends in stance, in [0.5, 0.9].
-    #[arg(long, default_value_t = 0.6)]
-    pub stance: f64,
+    /// Share of the gait cycle each leg spends in stance, in [0.5, 0.9]. Default: the
+    /// simulator's.
+    #[arg(long)]
+    pub stance: Option<f64>,
     /// Distance (m) from the true shin centre towards the laser at which labels are placed. The
-    /// default matches where the real LTGAD annotations sit relative to the laser points; the
-    /// thesis used 0.06 (with 8-10 cm radii).
-    #[arg(long, default_value_t = walker::Options::default().centre_offset)]
-    pub centre_offset: f64,
-    /// Mean cadence, steps/min. Without it each walk draws one from [70, 110].
+    /// simulator's default matches where the real LTGAD annotations sit relative to the laser
+    /// points; the thesis used 0.06 (with 8-10 cm radii).
+    #[arg(long)]
+    pub centre_offset: Option<f64>,
+    /// Mean cadence, steps/min. Without it each walk draws one from the simulator's range.
     #[arg(long, value_name = "SPM")]
     pub cadence: Option<f64>,
     /// Relative spread of the cadence's slow wander within the walk (0: a steady cadence).
-    #[arg(long, default_value_t = walker::GaitOptions::default().cadence_variation)]
-    pub cadence_variation: f64,
+    /// Default: the simulator's.
+    #[arg(long)]
+    pub cadence_variation: Option<f64>,
     /// Swing-time asymmetry: the right leg's forward half-cycle lasts (1 + A)/2 of the cycle.
-    /// Without it each walk draws A from [-0.05, 0.05].
+    /// Without it each walk draws A from the simulator's range.
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub asymmetry: Option<f64>,
-    /// Probability that any return is lost.
-    #[arg(long, default_value_t = 0.01)]
-    pub drop_probability: f64,
+    /// Probability that any return is lost. Default: the simulator's (none with --clean).
+    #[arg(long)]
+    pub drop_probability: Option<f64>,
     /// No walker frame posts, walls or bystander: only the two legs.
     #[arg(long)]
     pub no_clutter: bool,
@@ -73,40 +72,27 @@ pub struct Args {
 impl Args {
     /// The simulator options these arguments select.
     fn options(&self) -> Result<Options> {
-        let base = if self.clean {
-            Options::clean()
-        } else {
-            Options::default()
-        };
-        let mut o = Options {
-            model: self.sensor,
-            frames: usize::try_from(self.frames)
-                .context("--frames is too large for this machine")?,
+        let off = |flag: bool| flag.then_some(false);
+        let settings = Settings {
+            frames: Some(
+                usize::try_from(self.frames).context("--frames is too large for this machine")?,
+            ),
             seed: self.seed,
+            model: self.sensor,
+            clean: self.clean,
+            occlusions: self.occlusions,
+            stance_fraction: self.stance,
             centre_offset: self.centre_offset,
-            crop_to_box: !self.keep_all_points,
-            ..base
+            cadence_spm: self.cadence,
+            cadence_variation: self.cadence_variation,
+            asymmetry: self.asymmetry,
+            drop_probability: self.drop_probability,
+            trails: off(self.no_trails),
+            clutter: off(self.no_clutter),
+            crop_to_box: off(self.keep_all_points),
+            ..Settings::default()
         };
-        o.gait.stance_fraction = self.stance;
-        o.gait.cadence_variation = self.cadence_variation;
-        if let Some(c) = self.cadence {
-            o.gait.cadence_spm = Span::fixed(c);
-        }
-        o.heading.occlusions = self.occlusions;
-        if let Some(a) = self.asymmetry {
-            o.gait.asymmetry = Span::fixed(a);
-        }
-        if !self.clean {
-            o.laser.drop_probability = self.drop_probability;
-        }
-        if self.no_clutter {
-            o.clutter = ClutterOptions::NONE;
-        }
-        if self.no_trails {
-            o.laser.trails = None;
-        }
-        o.validate()?;
-        Ok(o)
+        Ok(settings.options()?)
     }
 }
 
@@ -116,7 +102,7 @@ pub fn run(args: Args) -> Result<()> {
     let sim = simulate(&options)?;
     dataset::write_recording(&args.out, &sim.recording)?;
     if args.truth {
-        write_truth(&args.out.join(TRUTH_FILE), &sim)?;
+        walker::write_truth(&args.out.join(walker::TRUTH_FILE), &sim)?;
     }
     let frames = sim.recording.frames();
     let hidden = sim.hidden.iter().filter(|h| h[0] || h[1]).count();
@@ -128,16 +114,4 @@ pub fn run(args: Args) -> Result<()> {
         args.out.display()
     );
     Ok(())
-}
-
-fn write_truth(path: &Path, sim: &Simulated) -> Result<()> {
-    let mut text = String::with_capacity(sim.true_centres.len() * 48);
-    for (c, n) in sim.true_centres.iter().zip(&sim.leg_points) {
-        writeln!(
-            text,
-            "{},{},{},{},{},{}",
-            c[0], c[1], c[2], c[3], n[0], n[1]
-        )?;
-    }
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
 }

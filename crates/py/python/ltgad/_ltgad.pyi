@@ -142,7 +142,7 @@ def write_recording(path: str | PathLike[str], recording: Recording) -> None: ..
 def simulate(
     frames: int,
     seed: int = 0,
-    sensor: str = "UBG-04LX-F01",
+    sensor: str | None = None,
     occlusions: bool = False,
     **options: float | bool,
 ) -> Recording: ...
