@@ -12,7 +12,7 @@ from conftest import tiny_config
 
 from ltgad_train import augment as A
 from ltgad_train import data as D
-from ltgad_train.config import REPO_ROOT, CNNConfig, GaitConfig, resolve_data
+from ltgad_train.config import REPO_ROOT, CNNConfig, DataConfig, GaitConfig, resolve_data
 from ltgad_train.loo import fold_groups, subject_of
 from ltgad_train.model import CNN, GaitNet
 
@@ -127,6 +127,9 @@ def test_relative_data_paths_resolve_against_the_repository() -> None:
     assert resolve_data("../shared/data/x") == str((REPO_ROOT.parent / "shared" / "data" / "x").resolve())
     assert resolve_data("/abs/path") == "/abs/path" and resolve_data("") == ""
     assert Path(resolve_data(tiny_config().data.real or "x")).is_absolute()
+    default = DataConfig().real  # no machine's own path: the shared data beside the repository
+    assert not Path(default).is_absolute()
+    assert resolve_data(default) == str((REPO_ROOT.parent / "shared" / "data" / "ltgad-real").resolve())
 
 
 def test_error_breakdown_counts_every_leg_once(segments: list[D.Segment], tmp_path: Path) -> None:
