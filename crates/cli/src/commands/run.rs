@@ -1,13 +1,15 @@
 //! `ltgad run`: the live pipeline on the walker's computer. Streams scans from the sensor (or,
 //! with `--simulate` or no sensor named, from a built-in simulated sensor watching a simulated
 //! user walk), runs every scan through the inference pipeline (legs, velocities, occlusion, gait
-//! phase), analyses the gait per stride (status line, `--gait-out`), and reports a status line
+//! phase), analyses the gait per stride (status line, `/gait/parameters`), and reports a status line
 //! per second or one JSON object per scan. Survives unplugged
 //! cables and stalls (the driver's supervisor reconnects); every gap resets the recurrent state
 //! and starts a new segment.
 
 use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
+pub use crate::outputs::Format;
+use crate::outputs::Outputs;
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::scene::{range_source, Scene};
 use crate::status;
@@ -17,7 +19,6 @@ use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
 use infer::{Pipeline, PipelineConfig, ScanInput};
 use record::{DiagnosticEvent, RecorderOptions};
 use scip::{Endpoint, Event, Model, Supervisor, SupervisorConfig};
-use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -63,8 +64,9 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     pub yaw_deg: f64,
-    /// Write the gait parameters (last 60 s of walking) after every stride as JSON lines on
-    /// the `/gait/parameters` channel to FILE.
+    /// Also write the gait parameters (last 60 s of walking) after every stride to FILE, as
+    /// JSON lines: the `/gait/parameters` messages of `--record` and `--foxglove`, each with a
+    /// `channel` field.
     #[arg(long, value_name = "FILE")]
     pub gait_out: Option<std::path::PathBuf>,
     /// Output: a status line per second (text) or one JSON object per scan (jsonl).
@@ -74,15 +76,6 @@ pub struct Args {
     pub record: RecordArgs,
     #[command(flatten)]
     pub live: LiveArgs,
-}
-
-/// Output formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Format {
-    /// A status line per second.
-    Text,
-    /// One JSON object per scan.
-    Jsonl,
 }
 
 /// The built-in simulated walker sensor, served on an ephemeral loopback port.
@@ -115,7 +108,7 @@ fn named_endpoint(args: &Args) -> anyhow::Result<Option<Endpoint>> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
-    let mut gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
+    let gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = Mounting {
         upside_down: args.upside_down,
@@ -148,10 +141,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let run = recording::run_info(mounting, &[("source", source)]);
     let recorder = args.record.start(run, RecorderOptions::default())?;
-    let mut view = args.live.start(mounting)?;
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
+    let view = args.live.start(mounting)?;
+    let mut outputs = Outputs::new(recorder, view, gait, args.format);
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))
@@ -162,7 +156,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         move || connect_endpoint.open(Duration::from_millis(200)),
         SupervisorConfig::default(),
     );
-    if let Some(r) = &recorder {
+    if let Some(r) = &outputs.recorder {
         r.counters(reader.counters().clone());
     }
     let window = status::shared();
@@ -178,7 +172,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let deadline = args
         .duration
         .map(|s| started + Duration::from_secs_f64(s.max(0.0)));
-    let mut out = Output::new(args.format);
     let mut summary = Summary::default();
     let mut geometry: Option<ScanGeometry> = None;
     while !stop.load(Ordering::SeqCst)
@@ -193,7 +186,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 reconnected,
             } => {
                 geometry = Some(ScanGeometry::from(parameters));
-                gait.connected(parameters.scan_period_ms())?;
                 if reconnected {
                     pipeline.reset();
                 }
@@ -207,7 +199,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     parameters.model, version.serial
                 );
                 eprintln!("{text}");
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     let event = if reconnected {
                         DiagnosticEvent::Reconnected
                     } else {
@@ -221,12 +213,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let Some(geometry) = geometry.as_ref() else {
                     continue;
                 };
-                if let Some(r) = &recorder {
-                    r.scan(scan);
-                }
-                if let Some(v) = view.as_mut() {
-                    v.scan(scan);
-                }
+                outputs.scan(scan);
                 let input = ScanInput {
                     ranges_mm: &scan.ranges,
                     first_step: u32::from(scan.range.start),
@@ -238,23 +225,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         summary.scan(frame.latency_us);
-                        let stride = gait.frame(frame)?;
+                        let emitted = outputs.frame(frame)?;
                         let mut w = window.lock().expect("status window");
                         w.scan(frame);
-                        if let Some(v) = view.as_mut() {
-                            v.prediction(&recording::prediction_of(frame));
+                        if let Some(g) = &emitted.stride {
+                            w.gait = Some(g.parameters);
                         }
-                        if stride.is_some() {
-                            w.gait = stride;
+                        if let (Some(r), 1) = (&outputs.recorder, summary.scans % 20) {
+                            w.recording = recording::status_note(r);
                         }
-                        if let Some(r) = &recorder {
-                            r.prediction(&recording::prediction_of(frame));
-                            if summary.scans % 20 == 1 {
-                                w.recording = recording::status_note(r);
-                            }
-                        }
-                        drop(w);
-                        out.frame(frame)?;
                     }
                     Err(err) => {
                         summary.rejected += 1;
@@ -267,7 +246,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Event::Discontinuity(gap) => {
                 pipeline.reset();
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     r.event(DiagnosticEvent::Discontinuity, gap.error.to_string());
                 }
                 eprintln!(
@@ -283,18 +262,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             } => {
                 let text = format!("reconnect attempt {attempt} to {endpoint} failed ({error}); retrying in {delay:?}");
                 eprintln!("{text}");
-                if let Some(r) = &recorder {
+                if let Some(r) = &outputs.recorder {
                     r.event(DiagnosticEvent::Retrying, text);
                 }
             }
         }
         if let (true, Some(device)) = (connected, reader.device()) {
-            if let Some(r) = &recorder {
-                r.sensor(device.parameters(), device.version(), device.info());
-            }
-            if let Some(v) = view.as_mut() {
-                v.sensor(device.parameters());
-            }
+            outputs.sensor(device.parameters(), device.version(), device.info())?;
         }
     }
     printer_stop.store(true, Ordering::SeqCst);
@@ -303,9 +277,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let stats = reader.stats();
     drop(reader);
-    if let Some(r) = recorder {
-        recording::finish(r);
-    }
+    outputs.finish();
     if let Some(thread) = simulator {
         thread.stop().context("simulated sensor")?;
     }
@@ -348,40 +320,5 @@ impl Summary {
     fn percentile_ms(&mut self, p: f64) -> f64 {
         self.latencies_us.sort_unstable();
         status::percentile(&self.latencies_us, p) as f64 / 1000.0
-    }
-}
-
-/// Per-scan output on stdout.
-pub struct Output {
-    format: Format,
-    buf: Vec<u8>,
-}
-
-impl Output {
-    /// Output in `format`.
-    pub fn new(format: Format) -> Output {
-        Output {
-            format,
-            buf: Vec::with_capacity(1024),
-        }
-    }
-
-    /// Prints `frame` (jsonl only).
-    pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
-        if self.format != Format::Jsonl {
-            return Ok(());
-        }
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, frame)?;
-        self.buf.push(b'\n');
-        let mut out = std::io::stdout().lock();
-        match out.write_all(&self.buf).and_then(|()| out.flush()) {
-            Ok(()) => Ok(()),
-            // A closed pipe (`ltgad run | head`) ends the run quietly.
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-                Err(anyhow::anyhow!("stdout closed"))
-            }
-            Err(e) => Err(e.into()),
-        }
     }
 }
