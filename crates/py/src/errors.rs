@@ -141,6 +141,16 @@ impl Raise for &record::RecordError {
     }
 }
 
+/// Something an MCAP recording at the path holds that cannot be handed to Python.
+pub struct BadContents<'a>(pub &'a Path, pub String);
+
+impl Raise for BadContents<'_> {
+    fn raise(self) -> PyErr {
+        let message = format!("{}: {}", self.0.display(), self.1);
+        with_place::<RecordingError>(message, Some(self.0), None)
+    }
+}
+
 /// A label error of one frame, as a Python `LabelError` (with a `frame` attribute too).
 pub fn label_error(frame: usize, err: geom::LabelError) -> PyErr {
     let err = with_place::<LabelError>(format!("frame {frame}: {err}"), None, None);

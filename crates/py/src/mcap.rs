@@ -1,7 +1,7 @@
 //! `read_mcap`: an MCAP recording of `ltgad run --record` as numpy arrays. The reading is the
 //! `record` crate's (the GIL is released meanwhile); this module only lays out the arrays.
 
-use crate::errors::Raise;
+use crate::errors::{BadContents, Raise};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -165,7 +165,7 @@ fn read_mcap<'py>(py: Python<'py>, path: PathBuf, strict: bool) -> PyResult<Boun
     let gait_parameters = PyList::empty(py);
     for g in &c.gait_parameters {
         let text = serde_json::to_string(g)
-            .map_err(|e| RecordingError::new_err(format!("gait parameters: {e}")))?;
+            .map_err(|e| BadContents(&path, format!("gait parameters: {e}")).raise())?;
         gait_parameters.append(loads.call1((text,))?)?;
     }
     let out = PyDict::new(py);
