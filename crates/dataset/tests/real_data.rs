@@ -57,7 +57,7 @@ fn walker_frame_conventions_hold() {
         let in_segments = |list: &[dataset::Segment], i: usize| list.iter().any(|s| s.contains(i));
         for i in 0..rec.frames() {
             let [xr, _, xl, _] = rec.centers()[i];
-            if in_segments(&rec.segments(), i) {
+            if in_segments(rec.segments(), i) {
                 tracking += 1;
                 assert!(
                     rec.centers()[i] != [0.0; 4],
@@ -77,7 +77,7 @@ fn walker_frame_conventions_hold() {
                     rec.name
                 );
             }
-            if in_segments(&rec.gait_segments(), i) && rec.gait_state(i).is_some() {
+            if in_segments(rec.gait_segments(), i) && rec.gait_state(i).is_some() {
                 labelled += 1;
                 labelled_right_negative += usize::from(xr < 0.0);
             }

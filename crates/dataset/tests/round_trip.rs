@@ -81,13 +81,9 @@ fn write_then_read_is_identical() {
     write_recording(&folder, &rec).unwrap();
     let back = read_recording(&folder).unwrap();
     assert_eq!(back.name, "generated");
-    assert_eq!(bits(&back.points()), bits(&rec.points()), "points differ");
+    assert_eq!(bits(back.points()), bits(rec.points()), "points differ");
     assert_eq!(back.frame_starts(), rec.frame_starts());
-    assert_eq!(
-        bits(&back.centers()),
-        bits(&rec.centers()),
-        "centres differ"
-    );
+    assert_eq!(bits(back.centers()), bits(rec.centers()), "centres differ");
     assert_eq!(back.gait(), rec.gait());
     assert_eq!(back.segments(), rec.segments());
     assert_eq!(back.gait_segments(), rec.gait_segments());
@@ -126,7 +122,7 @@ fn empty_frames_and_no_gait() {
     assert!(!dir.path().join("gait_valid.txt").exists());
     let back = read_recording(dir.path()).unwrap();
     assert_eq!(
-        (back.frames(), back.gait().clone(), back.segments().len()),
+        (back.frames(), back.gait(), back.segments().len()),
         (3, None, 0)
     );
     assert_eq!(renamed(back, &rec.name), rec);
@@ -137,6 +133,9 @@ fn renamed(mut rec: Recording, name: &str) -> Recording {
     rec.name = name.to_string();
     rec
 }
+
+/// A change that breaks one rule of a recording.
+type Change = Box<dyn FnOnce(&mut RecordingParts)>;
 
 /// The error `Recording::from_parts` gives for `generated(20)` changed by `change`.
 fn refused(change: impl FnOnce(&mut RecordingParts)) -> String {
@@ -161,7 +160,7 @@ fn invalid_recordings_are_refused_naming_the_field() {
         Recording::default(),
         "no frames at all is consistent"
     );
-    let cases: [(&str, Box<dyn FnOnce(&mut RecordingParts)>); 9] = [
+    let cases: [(&str, Change); 9] = [
         (
             "invalid recording: points: frame 1 has the point (0, 0); points must be finite and not 0,0 (padding)",
             Box::new(|p| p.points[0] = [0.0, 0.0]), // frame 0 has no points
