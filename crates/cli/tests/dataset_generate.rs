@@ -74,17 +74,22 @@ fn generates_a_readable_labelled_recording() {
     };
     options.heading.occlusions = true;
     let sim = walker::simulate(&options).unwrap();
-    assert_eq!(back.points, sim.recording.points);
-    assert_eq!(back.frame_starts, sim.recording.frame_starts);
-    assert_eq!(back.centers, sim.recording.centers);
-    assert_eq!(back.gait, sim.recording.gait);
-    assert_eq!(back.segments, sim.recording.segments);
+    assert_eq!(back.points(), sim.recording.points());
+    assert_eq!(back.frame_starts(), sim.recording.frame_starts());
+    assert_eq!(back.centers(), sim.recording.centers());
+    assert_eq!(back.gait(), sim.recording.gait());
+    assert_eq!(back.segments(), sim.recording.segments());
     let hidden_rows = truth
         .iter()
         .filter(|r| r.split(',').skip(4).any(|n| n == "0"))
         .count();
     let hidden = sim.hidden.iter().filter(|h| h[0] || h[1]).count();
     assert_eq!(hidden_rows, hidden);
+    assert_eq!(
+        walker::read_truth(&dir.join(walker::TRUTH_FILE)).unwrap(),
+        walker::truth::truth_rows(&sim),
+        "the truth file holds the simulation's true centres and leg points"
+    );
 }
 
 #[test]
