@@ -3,7 +3,7 @@
 
 use crate::error::WalkerError;
 use crate::options::{ClutterOptions, Options, Span, TrailOptions};
-use scip::Model;
+use hokuyo::Model;
 
 /// The simulator options exposed to users. Every `None` keeps the value of the base set-up
 /// ([`Options::default`], or [`Options::clean`] with `clean`), so the defaults live in one place.
