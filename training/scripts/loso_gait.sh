@@ -3,7 +3,8 @@
 # only the gait stage is trained again with the given overrides, then tested on the held-out subject
 # exactly as loso.sh does. Writes OUT/loo.json and OUT/loo.md; rerunning resumes.
 #
-#   training/scripts/loso_gait.sh OUT [overrides...]      e.g. runs/gait-geometry gait_geometry=0.3
+#   training/scripts/loso_gait.sh OUT [overrides...]      e.g. runs/gait-tempo gait_tempo=0.25
+#   (the recipe's own settings apply first: gait_geometry=0 gives the recipe without step-geometry scaling)
 #
 # DATA (default ../shared/data/ltgad-real) and LOSO (default runs/loso) come from the environment.
 set -euo pipefail
