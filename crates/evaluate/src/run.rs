@@ -8,7 +8,7 @@ use crate::metrics::{
     gait_summary, leg_errors, swapped, tracking_summary, GaitSummary, TrackingSummary,
 };
 use dataset::read_recording;
-use geom::Raster;
+use geom::{GaitState, Raster};
 use infer::{Models, RuntimeOptions};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -128,10 +128,10 @@ pub fn evaluate(
                 tally.errors.extend(leg_errors(&track.decoded[k], truth));
                 tally.swaps.push(swapped(&track.decoded[k], truth));
             }
-            let code = codes[*r][frame];
-            if code > 0 {
+            // Code 0 (unlabelled) has no state: only labelled frames count.
+            if let Some(state) = GaitState::from_code(codes[*r][frame]) {
                 tally.gait_pred.push(argmax(&track.gait_logits[k]));
-                tally.gait_true.push(usize::from(code) - 1);
+                tally.gait_true.push(state.index());
             }
         }
     }
@@ -139,10 +139,9 @@ pub fn evaluate(
         for s in rec.gait_segments() {
             let logits = models.gait_logits(&rec.centers()[s.start..=s.end])?;
             for (k, frame) in (s.start..=s.end).enumerate() {
-                let code = codes[r][frame];
-                if code > 0 {
+                if let Some(state) = GaitState::from_code(codes[r][frame]) {
                     tallies[r].annotated_pred.push(argmax(&logits[k]));
-                    tallies[r].annotated_true.push(usize::from(code) - 1);
+                    tallies[r].annotated_true.push(state.index());
                 }
             }
         }

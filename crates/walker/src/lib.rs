@@ -13,7 +13,12 @@
 //! use walker::{simulate, Options, Walk};
 //! let sim = simulate(&Options { frames: 40, seed: 7, ..Options::default() }).unwrap();
 //! assert_eq!(sim.recording.frames(), 40);
-//! assert!(sim.recording.centers().iter().all(|c| c[0] < c[2] + 0.5));
+//! // The right leg walks to the right of the left one, the drawn leg separation apart
+//! // (0.12-0.28 m by default), and the user stands behind the laser (y > 0).
+//! let c = sim.recording.centers();
+//! let width = c.iter().map(|c| c[2] - c[0]).sum::<f32>() / c.len() as f32;
+//! assert!((0.12..=0.28).contains(&width), "{width}");
+//! assert!(c.iter().all(|c| c[1] > 0.0 && c[3] > 0.0));
 //!
 //! let mut walk = Walk::new(&Options::default()).unwrap();
 //! let mut ranges = vec![0u32; walk.beam_count()]; // 682 for the UBG-04LX-F01
