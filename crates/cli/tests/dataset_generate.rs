@@ -2,14 +2,9 @@
 //! dataset reader reads back, identical to the simulator's output in memory.
 
 use std::path::Path;
-use std::process::Command;
 
-fn ltgad(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-        .args(args)
-        .output()
-        .expect("run ltgad")
-}
+mod common;
+use common::run as ltgad;
 
 fn rows(dir: &Path, file: &str) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
@@ -34,11 +29,7 @@ fn generates_a_readable_labelled_recording() {
         "--occlusions",
         "--truth",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         stdout.contains("wrote 300 frames") && stdout.contains("UTM-30LX"),
@@ -110,11 +101,7 @@ fn options_change_the_output_and_bad_values_are_refused() {
             "--centre-offset",
             "0.015",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        common::ok(&out);
     }
     let ds = |dir: &Path| {
         let g = rows(dir, "gait_states.csv");

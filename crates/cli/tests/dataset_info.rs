@@ -3,14 +3,9 @@
 use dataset::{write_recording, Recording, Segment};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn ltgad(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-        .args(args)
-        .output()
-        .expect("run ltgad")
-}
+mod common;
+use common::run as ltgad;
 
 /// Ten frames (points in frames 2-7), tracking segments 2-4 and 6-7, gait segment 0-5 with codes
 /// 0,1,1,2,3,4 then 4 outside the segment.

@@ -4,9 +4,8 @@ use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
 use std::process::{Command, Stdio};
 
-fn ltgad() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-}
+mod common;
+use common::ltgad;
 
 fn serve_and_query(level: &str) -> String {
     let port = TcpListener::bind("127.0.0.1:0")

@@ -3,18 +3,11 @@
 //! `ltgad recording info` on complete, truncated and damaged files.
 
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-fn ltgad() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-}
-
-fn ok(out: &Output) -> String {
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{stderr}");
-    stderr
-}
+mod common;
+use common::{ltgad, ok};
 
 /// The JSON lines of stdout with `"latency_us":N` cut out, as text.
 fn lines_without_latency(stdout: &[u8]) -> Vec<String> {

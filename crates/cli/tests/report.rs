@@ -10,12 +10,8 @@ use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
 
-fn ltgad(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-        .args(args)
-        .output()
-        .expect("run ltgad")
-}
+mod common;
+use common::run as ltgad;
 
 /// Writes the simulated walk (60 s) into `dir`.
 fn simulate(dir: &Path) {
@@ -37,11 +33,7 @@ fn simulate(dir: &Path) {
         "--asymmetry",
         "0.1",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::ok(&out);
 }
 
 fn report(args: &[&str]) -> (Value, String) {
@@ -263,11 +255,7 @@ fn report_of_an_mcap_recording_agrees_with_the_live_parameters() {
         "--gait-out",
         live.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::ok(&out);
     let last: Value = serde_json::from_str(
         std::fs::read_to_string(&live)
             .unwrap()
@@ -283,11 +271,7 @@ fn report_of_an_mcap_recording_agrees_with_the_live_parameters() {
         "--phases",
         "online",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::ok(&out);
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let walk = &doc["walks"][0];
     assert_eq!(walk["name"], "walk.mcap");

@@ -4,9 +4,8 @@
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-fn ltgad() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ltgad"))
-}
+mod common;
+use common::ltgad;
 
 /// Sends `sig` (`INT`, `TERM`) to a child.
 fn signal(child: &std::process::Child, sig: &str) {

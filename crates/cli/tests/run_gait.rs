@@ -1,13 +1,13 @@
 //! `ltgad run --gait-out`: the live gait parameters on the `/gait/parameters` channel, one line
 //! per completed stride, over 300 scans (8.4 s) of the built-in simulated walker.
 
-use std::process::Command;
+mod common;
 
 #[test]
 fn run_writes_gait_parameters_per_stride() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("gait.jsonl");
-    let out = Command::new(env!("CARGO_BIN_EXE_ltgad"))
+    let out = common::ltgad()
         .args([
             "run",
             "--simulate",
@@ -22,11 +22,7 @@ fn run_writes_gait_parameters_per_stride() {
         .arg(&path)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::ok(&out);
     let text = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<serde_json::Value> = text
         .lines()
