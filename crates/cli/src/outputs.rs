@@ -81,6 +81,24 @@ impl Outputs {
         }
     }
 
+    /// A scan read back from a recording: recorded again from its values, and converted to a
+    /// driver scan only when the live view is on.
+    pub fn recorded_scan(&mut self, scan: &record::RecordedScan) {
+        if let Some(r) = &self.recorder {
+            r.scan_values(
+                scan.sensor_time_ms,
+                scan.host_time_ns,
+                scan.first_step,
+                scan.cluster,
+                &scan.ranges_mm,
+                &scan.intensities,
+            );
+        }
+        if let Some(v) = self.view.as_mut() {
+            v.scan(&scan.to_scan());
+        }
+    }
+
     /// The pipeline's frame of the last scan.
     pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<Emitted> {
         let prediction = recording::prediction_of(frame);

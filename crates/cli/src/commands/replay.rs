@@ -170,7 +170,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     host_time_ns: scan.host_time_ns,
                 };
                 replay.scans += 1;
-                outputs.scan(&scan.to_scan());
+                outputs.recorded_scan(&scan);
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
                         let emitted = outputs.frame(frame)?;
