@@ -138,8 +138,7 @@ fn options_change_the_output_and_bad_values_are_refused() {
         "--sensor",
         "XYZ",
     ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("UBG-04LX-F01"));
+    assert!(common::failed(&out, 2).contains("UBG-04LX-F01"));
     let out = ltgad(&[
         "dataset",
         "generate",

@@ -188,8 +188,7 @@ fn truncated_files_replay_up_to_the_cut_and_damaged_ones_fail_naming_the_file() 
         .arg(dir.path().join("missing.mcap"))
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.mcap"));
+    assert!(common::failed(&out, 1).contains("missing.mcap"));
 }
 
 #[test]
@@ -218,8 +217,7 @@ fn replay_speed_paces_the_scans() {
         .arg(&path)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not a speed"));
+    assert!(common::failed(&out, 2).contains("not a speed"));
 }
 
 #[test]

@@ -218,8 +218,7 @@ fn run_keeps_retrying_an_unreachable_sensor_until_interrupted() {
         .args(["run", "--tcp", "127.0.0.1:notaport"])
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("notaport"));
+    assert!(common::failed(&out, 1).contains("notaport"));
 }
 
 #[test]

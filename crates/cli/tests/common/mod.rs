@@ -20,3 +20,11 @@ pub fn ok(out: &Output) -> String {
     assert!(out.status.success(), "{}: {stderr}", out.status);
     stderr
 }
+
+/// The stderr of a run that must have exited with `code`; fails the test with that stderr
+/// otherwise.
+pub fn failed(out: &Output, code: i32) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
+    stderr
+}
