@@ -1,6 +1,7 @@
 //! The project's conventions, written once: how a Hokuyo scan becomes points in the walker frame,
 //! how points become the 112×112 occupancy raster, how two leg centres become the 7×7×6 label grid
-//! (and back), the gait-state codes, and the augmentations that must respect all of them.
+//! (and back), the gait-state codes, what the pipeline says about one scan ([`Prediction`], the
+//! line of `ltgad run --format jsonl`), and the augmentations that must respect all of them.
 //!
 //! Runtime, simulator and training (through the Python binding) all call these functions.
 //!
@@ -25,6 +26,7 @@ pub mod bbox;
 pub mod frame;
 pub mod gait;
 pub mod labels;
+pub mod prediction;
 pub mod raster;
 
 pub use augment::{mirror_centres, mirror_points, PixelShift, MIRRORED_LEG_SLOTS, THESIS_SHIFTS};
@@ -35,4 +37,5 @@ pub use labels::{
     Decoded, LabelError, LabelGrid, LegCentres, GRID_CELLS, GRID_VALUES, LEGS, VALUES_PER_CELL,
     VALUES_PER_LEG,
 };
+pub use prediction::{Gait, Leg, Legs, Prediction};
 pub use raster::{Raster, RASTER_SIZE};

@@ -3,7 +3,7 @@
 
 use crate::foxglove::{FrameTransform, LaserScanOut, LegScene};
 use crate::parameters::GaitParameters;
-use crate::prediction::{Diagnostics, Prediction};
+use crate::prediction::{Diagnostics, GaitMessage, Prediction, TrackMessage};
 use geom::{Mounting, ScanGeometry};
 use serde::Serialize;
 
@@ -62,12 +62,12 @@ impl Encoder {
 
     /// `/legs/track`: a prediction's timestamps, segment, legs and latency.
     pub fn track(&mut self, p: &Prediction) -> &[u8] {
-        self.json(&p.track())
+        self.json(&TrackMessage::of(p))
     }
 
     /// `/gait`: a prediction's timestamps, segment and gait.
     pub fn gait(&mut self, p: &Prediction) -> &[u8] {
-        self.json(&p.gait_message())
+        self.json(&GaitMessage::of(p))
     }
 
     /// `/diagnostics`.

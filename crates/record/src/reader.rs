@@ -12,7 +12,7 @@ use crate::error::{describe, RecordError};
 use crate::foxglove::{FrameTransform, LaserScan};
 use crate::metadata::{parse_parameters, SENSOR};
 use crate::parameters::GaitParameters;
-use crate::prediction::{Diagnostics, GaitMessage, Prediction, TrackMessage};
+use crate::prediction::{self, Diagnostics, GaitMessage, Prediction, TrackMessage};
 use geom::ScanGeometry;
 use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
@@ -329,7 +329,7 @@ impl Reader {
                         "a gait message without its track message".into(),
                     )
                 })?;
-                let joined = Prediction::join(track, &gait).ok_or_else(|| {
+                let joined = prediction::join(track, &gait).ok_or_else(|| {
                     self.bad_message(
                         topic,
                         log_time,
