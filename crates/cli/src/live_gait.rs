@@ -4,6 +4,7 @@
 
 use anyhow::{Context, Result};
 use gait::{ChainConfig, Config, LiveGait, Summary};
+use geom::Prediction;
 use record::{GaitParameters, Topic};
 use serde::Serialize;
 use std::fs::File;
@@ -69,13 +70,13 @@ impl GaitChannel {
         Ok(())
     }
 
-    /// Adds one frame; returns the `/gait/parameters` message when a stride has just completed
-    /// (after writing it to `--gait-out`).
-    pub fn frame(&mut self, frame: &infer::Frame) -> Result<Option<GaitParameters>> {
+    /// Adds the prediction of one scan; returns the `/gait/parameters` message when a stride has
+    /// just completed (after writing it to `--gait-out`).
+    pub fn frame(&mut self, p: &Prediction) -> Result<Option<GaitParameters>> {
         let Some(live) = self.live.as_mut() else {
             return Ok(None);
         };
-        let (r, l) = (&frame.legs.right, &frame.legs.left);
+        let (r, l) = (&p.legs.right, &p.legs.left);
         let leg = |x: f64, occluded: bool| if occluded { f64::NAN } else { x };
         let legs = [
             leg(r.x, r.occluded),
@@ -83,18 +84,18 @@ impl GaitChannel {
             leg(l.x, l.occluded),
             leg(l.y, l.occluded),
         ];
-        let time_s = frame.timestamp_ms as f64 / 1000.0;
+        let time_s = p.timestamp_ms as f64 / 1000.0;
         let Some(summary) = live
-            .push(time_s, frame.gait.probabilities, legs, frame.segment)
-            .with_context(|| format!("gait analysis at {} ms", frame.timestamp_ms))?
+            .push(time_s, p.gait.probabilities, legs, p.segment)
+            .with_context(|| format!("gait analysis at {} ms", p.timestamp_ms))?
             .copied()
         else {
             return Ok(None);
         };
         let message = GaitParameters {
-            timestamp_ms: frame.timestamp_ms,
-            host_time_ns: frame.host_time_ns,
-            segment: frame.segment,
+            timestamp_ms: p.timestamp_ms,
+            host_time_ns: p.host_time_ns,
+            segment: p.segment,
             window_s: WINDOW_S,
             parameters: summary,
         };

@@ -101,8 +101,8 @@ impl Outputs {
 
     /// The pipeline's frame of the last scan.
     pub fn frame(&mut self, frame: &infer::Frame) -> anyhow::Result<Emitted> {
-        let prediction = recording::prediction_of(frame);
-        let stride = self.gait.frame(frame)?;
+        let prediction = frame.prediction;
+        let stride = self.gait.frame(&prediction)?;
         if let Some(r) = &self.recorder {
             r.prediction(&prediction);
             if let Some(g) = &stride {
@@ -115,17 +115,17 @@ impl Outputs {
                 v.gait_parameters(g);
             }
         }
-        self.print(frame)?;
+        self.print(&prediction)?;
         Ok(Emitted { prediction, stride })
     }
 
-    /// Prints `frame` (jsonl only).
-    fn print(&mut self, frame: &infer::Frame) -> anyhow::Result<()> {
+    /// Prints `prediction` (jsonl only).
+    fn print(&mut self, prediction: &Prediction) -> anyhow::Result<()> {
         if self.format != Format::Jsonl {
             return Ok(());
         }
         self.buf.clear();
-        serde_json::to_writer(&mut self.buf, frame)?;
+        serde_json::to_writer(&mut self.buf, prediction)?;
         self.buf.push(b'\n');
         let mut out = std::io::stdout().lock();
         match out.write_all(&self.buf).and_then(|()| out.flush()) {

@@ -1,10 +1,9 @@
 //! What the commands that write recordings share: `--record PATH` and `--split-minutes`,
-//! `--foxglove [HOST:PORT]`, the run's metadata, and the one conversion from the pipeline's [`infer::Frame`] to the recorded
-//! [`record::Prediction`] (the same JSON, field for field).
+//! `--foxglove [HOST:PORT]` and the run's metadata.
 
 use anyhow::Context;
-use geom::{GaitState, Mounting};
-use record::{Destination, Gait, Leg, Legs, Prediction, Recorder, RecorderOptions, RunInfo, State};
+use geom::Mounting;
+use record::{Destination, Recorder, RecorderOptions, RunInfo, State};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -95,32 +94,6 @@ pub fn models_fields(models: &infer::Models, dir: &std::path::Path) -> BTreeMap<
     ])
 }
 
-/// The recorded form of a pipeline frame.
-pub fn prediction_of(frame: &infer::Frame) -> Prediction {
-    let leg = |l: &infer::Leg| Leg {
-        x: l.x,
-        y: l.y,
-        vx: l.vx,
-        vy: l.vy,
-        confidence: l.confidence,
-        occluded: l.occluded,
-    };
-    Prediction {
-        timestamp_ms: frame.timestamp_ms,
-        host_time_ns: frame.host_time_ns,
-        segment: frame.segment,
-        legs: Legs {
-            right: leg(&frame.legs.right),
-            left: leg(&frame.legs.left),
-        },
-        gait: Gait {
-            phase: GaitState::from_code(frame.gait.code).unwrap_or(GaitState::Lds),
-            probabilities: frame.gait.probabilities,
-        },
-        latency_us: frame.latency_us,
-    }
-}
-
 /// What the status line says about the recording.
 pub fn status_note(recorder: &Recorder) -> String {
     let status = recorder.status();
@@ -149,37 +122,5 @@ pub fn finish(recorder: Recorder) {
             status.path.display()
         ),
         Err(e) => eprintln!("ltgad: warning: {e}; the file keeps what was written before"),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_frame_and_its_prediction_are_the_same_json() {
-        let mut frame = infer::Frame {
-            timestamp_ms: 5_000_028,
-            host_time_ns: 1_765_000_000_123_456_789,
-            segment: 3,
-            latency_us: 917,
-            ..infer::Frame::default()
-        };
-        frame.legs.right = infer::Leg {
-            x: -0.123_456_789_012_3,
-            y: 0.654_321,
-            vx: 0.1,
-            vy: -1e-9,
-            confidence: 0.987_654_3,
-            occluded: false,
-        };
-        frame.gait = infer::frame::gait_of(&[0.1, 2.3, -0.4, 0.05]);
-        let want = serde_json::to_string(&frame).unwrap();
-        let got = serde_json::to_string(&prediction_of(&frame)).unwrap();
-        assert_eq!(got, want);
-        assert!(
-            want.contains(r#""left":{"x":null"#),
-            "the default left leg is NaN: {want}"
-        );
     }
 }

@@ -1,7 +1,7 @@
 //! The live status line of `ltgad run`: what the operator sees once a second, printed by its own
 //! thread so that it keeps coming (and says STALLED) while no scan arrives.
 
-use infer::Frame;
+use geom::{Leg, Prediction};
 use scip::stats::Counters;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -18,7 +18,7 @@ pub struct Window {
     last_scan: Option<Instant>,
     scans: u64,
     latencies_us: Vec<u64>,
-    last: Option<Frame>,
+    last: Option<Prediction>,
     /// Scans the pipeline refused (wrong beam count).
     pub rejected: u64,
     /// Gait parameters after the latest stride.
@@ -42,13 +42,13 @@ impl Window {
     }
 
     /// Records one processed scan.
-    pub fn scan(&mut self, frame: &Frame) {
+    pub fn scan(&mut self, prediction: &Prediction) {
         self.scans += 1;
         self.last_scan = Some(Instant::now());
         if self.latencies_us.len() < self.latencies_us.capacity() {
-            self.latencies_us.push(frame.latency_us);
+            self.latencies_us.push(prediction.latency_us);
         }
-        self.last = Some(*frame);
+        self.last = Some(*prediction);
     }
 }
 
@@ -84,7 +84,7 @@ pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: 
         .is_none_or(|t| now.duration_since(t) >= STALL_AFTER);
     let legs = match &w.last {
         Some(f) => {
-            let leg = |name: &str, l: &infer::Leg| {
+            let leg = |name: &str, l: &Leg| {
                 format!(
                     "{name} ({:+.2}, {:.2}) m {:.2} m/s{}",
                     l.x,
@@ -97,8 +97,8 @@ pub fn line(w: &mut Window, counters: &Counters, now: Instant, corrupted_extra: 
                 "{}  {}  {:<5} {:>3.0}%  seg {}",
                 leg("R", &f.legs.right),
                 leg("L", &f.legs.left),
-                f.gait.phase,
-                100.0 * f.gait.probabilities[usize::from(f.gait.code) - 1],
+                f.gait.phase.name(),
+                100.0 * f.gait.probabilities[f.gait.phase.index()],
                 f.segment
             )
         }
@@ -173,8 +173,8 @@ mod tests {
             text.contains("STALLED") && text.contains("no legs yet"),
             "{text}"
         );
-        let mut f = Frame::default();
-        f.gait.code = 2;
+        let mut f = infer::Frame::default().prediction;
+        f.gait.phase = geom::GaitState::LsRw;
         w.scan(&f);
         let text = line(&mut w, &counters, Instant::now(), 0);
         assert!(!text.contains("STALLED"), "{text}");

@@ -3,72 +3,25 @@
 //! Kalman filters and the gait probabilities.
 
 use crate::kalman::{FilterConfig, LegFilter};
+use geom::prediction::{Gait, Leg, Legs, Prediction};
 use geom::{GaitState, LabelGrid};
-use serde::Serialize;
 
-/// One leg: the filtered position and velocity, the confidence of its grid cell and whether it
-/// is occluded.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Leg {
-    /// Lateral position (m, walker frame, positive towards the user's left).
-    pub x: f64,
-    /// Distance from the laser (m, walker frame).
-    pub y: f64,
-    /// Velocity along x (m/s).
-    pub vx: f64,
-    /// Velocity along y (m/s).
-    pub vy: f64,
-    /// The tracker's confidence in the leg's cell, clamped to [0, 1].
-    pub confidence: f32,
-    /// No laser point supports the leg in this scan, or its confidence is low: the position is
-    /// the tracker's estimate through an occlusion.
-    pub occluded: bool,
-}
-
-/// Both legs; slot identity is part of the model's output (right is always the right leg).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Legs {
-    /// The right leg.
-    pub right: Leg,
-    /// The left leg.
-    pub left: Leg,
-}
-
-/// The gait phase with the probability of each phase.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Gait {
-    /// `LDS`, `LS/RW`, `RDS` or `RS/LW`.
-    pub phase: &'static str,
-    /// The phase's code, 1-4 (as in `gait_states.csv`).
-    pub code: u8,
-    /// Softmax of the gait logits, in code order (LDS, LS/RW, RDS, RS/LW).
-    pub probabilities: [f32; 4],
-}
-
-/// The pipeline's output for one scan (the JSON object of `ltgad run --format jsonl`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The pipeline's output for one scan: the [`Prediction`] (what `ltgad run --format jsonl`
+/// prints and the recordings store) and what the pipeline saw on the way to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
-    /// Sensor time of the scan, ms.
-    pub timestamp_ms: u64,
-    /// Host receive time of the scan, ns since the UNIX epoch (0 when unknown).
-    pub host_time_ns: u64,
-    /// Increments at every reset of the recurrent state (reconnect, gap, new recording segment).
-    pub segment: u64,
-    /// Both legs.
-    pub legs: Legs,
-    /// The gait phase.
-    pub gait: Gait,
-    /// Time spent in the pipeline on this scan, µs.
-    pub latency_us: u64,
+    /// Both legs (filtered; the confidence clamped to [0, 1]) and the gait phase, with the
+    /// timestamps, the segment (it increments at every reset of the recurrent state) and the time
+    /// spent in the pipeline on this scan.
+    pub prediction: Prediction,
     /// The tracker's decoded centres before filtering (`x_r, y_r, x_l, y_l`, m).
-    #[serde(skip)]
     pub decoded: [f32; 4],
     /// Points of the scan inside the raster box.
-    #[serde(skip)]
     pub points_in_box: usize,
 }
 
 impl Default for Frame {
+    /// No estimate yet: NaN legs, occluded, confidence 0, the gait of all-zero logits.
     fn default() -> Self {
         let leg = Leg {
             x: f64::NAN,
@@ -79,15 +32,17 @@ impl Default for Frame {
             occluded: true,
         };
         Frame {
-            timestamp_ms: 0,
-            host_time_ns: 0,
-            segment: 0,
-            legs: Legs {
-                right: leg,
-                left: leg,
+            prediction: Prediction {
+                timestamp_ms: 0,
+                host_time_ns: 0,
+                segment: 0,
+                legs: Legs {
+                    right: leg,
+                    left: leg,
+                },
+                gait: gait_of(&[0.0; 4]),
+                latency_us: 0,
             },
-            gait: gait_of(&[0.0; 4]),
-            latency_us: 0,
             decoded: [f32::NAN; 4],
             points_in_box: 0,
         }
@@ -128,10 +83,8 @@ pub fn gait_of(logits: &[f32]) -> Gait {
             best = i;
         }
     }
-    let state = GaitState::ALL[best];
     Gait {
-        phase: state.name(),
-        code: state.code(),
+        phase: GaitState::ALL[best],
         probabilities: p,
     }
 }
@@ -186,7 +139,8 @@ impl PostProcess {
                 }
             }
         }
-        let legs = [&mut frame.legs.right, &mut frame.legs.left];
+        let legs = &mut frame.prediction.legs;
+        let legs = [&mut legs.right, &mut legs.left];
         for (leg, out) in legs.into_iter().enumerate() {
             let occluded = support[leg] == 0
                 || confidence[leg].is_nan()
@@ -201,5 +155,36 @@ impl PostProcess {
                 occluded,
             };
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_frame_has_no_leg_estimate_and_the_gait_of_zero_logits() {
+        let f = Frame::default();
+        let line = serde_json::to_string(&f.prediction).unwrap();
+        let no_leg = r#"{"x":null,"y":null,"vx":null,"vy":null,"confidence":0.0,"occluded":true}"#;
+        assert!(
+            line.contains(&format!(r#""legs":{{"right":{no_leg},"left":{no_leg}}}"#)),
+            "{line}"
+        );
+        let gait = r#""gait":{"phase":"LDS","code":1,"probabilities":[0.25,0.25,0.25,0.25]}"#;
+        assert!(line.contains(gait), "{line}");
+        assert!(f.decoded.iter().all(|d| d.is_nan()) && f.points_in_box == 0);
+    }
+
+    #[test]
+    fn gait_of_is_the_softmax_and_its_most_probable_phase() {
+        let g = gait_of(&[0.1, 2.3, -0.4, 0.05]);
+        assert_eq!(g.phase, GaitState::LsRw);
+        assert!((g.probabilities.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        assert_eq!(
+            gait_of(&[1.0; 4]).phase,
+            GaitState::Lds,
+            "the first on ties"
+        );
     }
 }

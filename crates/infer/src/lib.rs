@@ -12,7 +12,8 @@
 //! - [`graph`]: one ONNX graph with preallocated inputs and outputs (no allocation per frame).
 //! - [`state`]: recurrent state the caller owns, copies and resets.
 //! - [`kalman`]: the per-leg constant-velocity filter.
-//! - [`frame`]: the output of one scan ([`Frame`]) and the steps after the tracker graph.
+//! - [`frame`]: the output of one scan ([`Frame`]: a [`geom::Prediction`] and what the pipeline saw)
+//!   and the steps after the tracker graph.
 //! - [`pipeline`]: the per-scan pipeline.
 //! - [`offline`]: whole segments at once, on several threads.
 //!
@@ -21,7 +22,7 @@
 //! let models = Models::load(&infer::resolve_models_dir(None)?, &infer::RuntimeOptions::default())?;
 //! let mut pipeline = Pipeline::new(models, PipelineConfig::default())?;
 //! let frame = pipeline.push_points(&[[-0.1, 0.6], [0.12, 0.55]], 0, 0)?;
-//! println!("{}", serde_json::to_string(frame).unwrap());
+//! println!("{}", serde_json::to_string(&frame.prediction).unwrap());
 //! # Ok::<(), infer::Error>(())
 //! ```
 #![deny(missing_docs)]
@@ -38,7 +39,7 @@ pub mod spec;
 pub mod state;
 
 pub use error::Error;
-pub use frame::{Frame, Gait, Leg, Legs, OcclusionConfig};
+pub use frame::{Frame, OcclusionConfig};
 pub use kalman::{FilterConfig, LegFilter};
 pub use offline::{frames_of, track_segments, SegmentTrack};
 pub use pipeline::{Pipeline, PipelineConfig, ScanInput, StageTimes, STAGES};

@@ -102,11 +102,12 @@ pub fn frames_of(
         let time_ms = k as f64 * period_ms;
         let mut frame = Frame {
             decoded: track.decoded[k],
-            timestamp_ms: time_ms.round() as u64,
-            segment,
-            gait: gait_of(&track.gait_logits[k]),
             ..Frame::default()
         };
+        let p = &mut frame.prediction;
+        p.timestamp_ms = time_ms.round() as u64;
+        p.segment = segment;
+        p.gait = gait_of(&track.gait_logits[k]);
         let pts = points
             .iter()
             .filter(|p| !geom::is_no_point(f64::from(p[0]), f64::from(p[1])))

@@ -245,14 +245,15 @@ impl Pipeline {
         mark(4, &mut lap);
         self.models.gait.input_mut().copy_from_slice(&frame.decoded);
         let logits = self.models.gait.step(&mut self.state.gait)?;
-        frame.gait = gait_of(logits);
+        frame.prediction.gait = gait_of(logits);
         mark(5, &mut lap);
-        frame.timestamp_ms = time_ms;
-        frame.host_time_ns = host_time_ns;
-        frame.segment = self.segment;
+        let p = &mut frame.prediction;
+        p.timestamp_ms = time_ms;
+        p.host_time_ns = host_time_ns;
+        p.segment = self.segment;
         frame.points_in_box = in_box;
         times[6] = start.elapsed();
-        frame.latency_us = times[6].as_micros() as u64;
+        frame.prediction.latency_us = times[6].as_micros() as u64;
         self.times.stages = times;
         Ok(())
     }

@@ -58,7 +58,12 @@ fn steady_state_scans_allocate_nothing() {
             sensor_time_ms: s.1,
             host_time_ns: 0,
         };
-        p.push_scan(&geometry, &input).unwrap().legs.right.x
+        p.push_scan(&geometry, &input)
+            .unwrap()
+            .prediction
+            .legs
+            .right
+            .x
     };
     for s in &scans[..50] {
         run(&mut p, s);

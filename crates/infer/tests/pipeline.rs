@@ -85,8 +85,8 @@ fn state_is_carried_copied_and_reset() {
         let (fa, ga) = push(&mut a, &g, first, s);
         let (fc, gc) = push(&mut c, &g, first, s);
         assert_eq!(ga, gc);
-        assert_eq!((fa.segment, fc.segment), (1, 0));
-        assert_eq!(fa.legs, fc.legs);
+        assert_eq!((fa.prediction.segment, fc.prediction.segment), (1, 0));
+        assert_eq!(fa.prediction.legs, fc.prediction.legs);
     }
     let wrong = b.set_state(infer::State {
         tracker: infer::RecurrentState {
@@ -156,11 +156,16 @@ fn no_points_nan_and_infinite_points_are_handled() {
     let mut p = pipeline();
     let f = *p.push_points(&[], 0, 0).unwrap();
     assert!(
-        f.legs.right.occluded && f.legs.left.occluded,
+        f.prediction.legs.right.occluded && f.prediction.legs.left.occluded,
         "no support without points"
     );
     assert_eq!(f.points_in_box, 0);
-    assert!(f.gait.probabilities.iter().all(|x| x.is_finite()));
+    assert!(f
+        .prediction
+        .gait
+        .probabilities
+        .iter()
+        .all(|x| x.is_finite()));
     let junk = [
         [f64::NAN, 0.5],
         [f64::INFINITY, 0.6],
@@ -169,7 +174,7 @@ fn no_points_nan_and_infinite_points_are_handled() {
     ];
     let g = *p.push_points(&junk, 25, 0).unwrap();
     assert_eq!(g.points_in_box, 0);
-    assert!(g.legs.right.x.is_finite() && g.legs.left.y.is_finite());
+    assert!(g.prediction.legs.right.x.is_finite() && g.prediction.legs.left.y.is_finite());
 }
 
 /// Points on the near half of a shin of radius `r` centred at `c`, as a laser at the origin sees it.
@@ -195,14 +200,14 @@ fn velocity_of_legs_moving_at_a_known_speed() {
         shin([0.12, y + 0.03], 0.05, &mut pts);
         let f = *p.push_points(&pts, t as u64, 0).unwrap();
         assert!(
-            !f.legs.right.occluded && !f.legs.left.occluded,
+            !f.prediction.legs.right.occluded && !f.prediction.legs.left.occluded,
             "frame {k}: {f:?}"
         );
         assert!(
-            f.legs.right.x < 0.0 && f.legs.left.x > 0.0,
+            f.prediction.legs.right.x < 0.0 && f.prediction.legs.left.x > 0.0,
             "identity: {f:?}"
         );
-        est.push((f.legs.right.vy + f.legs.left.vy) / 2.0);
+        est.push((f.prediction.legs.right.vy + f.prediction.legs.left.vy) / 2.0);
     }
     let tail = &est[15..];
     let mean = tail.iter().sum::<f64>() / tail.len() as f64;

@@ -57,7 +57,7 @@ fn python_onnxruntime(py: Python<'_>) -> Option<PathBuf> {
     })
 }
 
-fn leg_dict<'py>(py: Python<'py>, leg: &infer::Leg) -> PyResult<Bound<'py, PyDict>> {
+fn leg_dict<'py>(py: Python<'py>, leg: &geom::Leg) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("x", leg.x)?;
     d.set_item("y", leg.y)?;
@@ -69,13 +69,14 @@ fn leg_dict<'py>(py: Python<'py>, leg: &infer::Leg) -> PyResult<Bound<'py, PyDic
 }
 
 /// A frame as the dict of `ltgad run --format jsonl`, plus `decoded` (the tracker's centres).
-fn frame_dict<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyDict>> {
+fn frame_dict<'py>(py: Python<'py>, frame: &Frame) -> PyResult<Bound<'py, PyDict>> {
+    let f = &frame.prediction;
     let legs = PyDict::new(py);
     legs.set_item("right", leg_dict(py, &f.legs.right)?)?;
     legs.set_item("left", leg_dict(py, &f.legs.left)?)?;
     let gait = PyDict::new(py);
-    gait.set_item("phase", f.gait.phase)?;
-    gait.set_item("code", f.gait.code)?;
+    gait.set_item("phase", f.gait.phase.name())?;
+    gait.set_item("code", f.gait.phase.code())?;
     gait.set_item("probabilities", f.gait.probabilities.to_vec())?;
     let d = PyDict::new(py);
     d.set_item("timestamp_ms", f.timestamp_ms)?;
@@ -84,8 +85,8 @@ fn frame_dict<'py>(py: Python<'py>, f: &Frame) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("legs", legs)?;
     d.set_item("gait", gait)?;
     d.set_item("latency_us", f.latency_us)?;
-    d.set_item("decoded", f.decoded.to_vec())?;
-    d.set_item("points_in_box", f.points_in_box)?;
+    d.set_item("decoded", frame.decoded.to_vec())?;
+    d.set_item("points_in_box", frame.points_in_box)?;
     Ok(d)
 }
 
@@ -330,7 +331,8 @@ impl Tracker {
             for (k, f) in frames.iter().enumerate() {
                 let i = s.start + k;
                 decoded[4 * i..4 * i + 4].copy_from_slice(&f.decoded);
-                let legs = [f.legs.right, f.legs.left];
+                let p = &f.prediction;
+                let legs = [p.legs.right, p.legs.left];
                 for (j, l) in legs.iter().enumerate() {
                     centers[4 * i + 2 * j] = l.x;
                     centers[4 * i + 2 * j + 1] = l.y;
@@ -339,10 +341,10 @@ impl Tracker {
                     confidence[2 * i + j] = l.confidence;
                     occluded[2 * i + j] = l.occluded;
                 }
-                code[i] = f.gait.code;
-                probabilities[4 * i..4 * i + 4].copy_from_slice(&f.gait.probabilities);
+                code[i] = p.gait.phase.code();
+                probabilities[4 * i..4 * i + 4].copy_from_slice(&p.gait.probabilities);
                 logits[4 * i..4 * i + 4].copy_from_slice(&seg_logits[k]);
-                segment[i] = f.segment as i64;
+                segment[i] = p.segment as i64;
             }
         }
         let d = PyDict::new(py);

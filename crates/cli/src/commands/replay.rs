@@ -178,7 +178,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                             window.lock().expect("status window").gait = Some(g.parameters);
                         }
                         if args.format == Format::Text {
-                            window.lock().expect("status window").scan(frame);
+                            window
+                                .lock()
+                                .expect("status window")
+                                .scan(&frame.prediction);
                             if scan.host_time_ns >= next_status_ns {
                                 next_status_ns = scan.host_time_ns + 1_000_000_000;
                                 let mut w = window.lock().expect("status window");

@@ -227,10 +227,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 };
                 match pipeline.push_scan(geometry, &input) {
                     Ok(frame) => {
-                        summary.scan(frame.latency_us);
+                        summary.scan(frame.prediction.latency_us);
                         let emitted = outputs.frame(frame)?;
                         let mut w = window.lock().expect("status window");
-                        w.scan(frame);
+                        w.scan(&frame.prediction);
                         if let Some(g) = &emitted.stride {
                             w.gait = Some(g.parameters);
                         }

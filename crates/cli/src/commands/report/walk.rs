@@ -215,12 +215,16 @@ pub fn walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
                 &raster,
                 &infer::PipelineConfig::default(),
             );
-            let p: Vec<[f32; 4]> = per_frame.iter().map(|f| f.gait.probabilities).collect();
+            let p: Vec<[f32; 4]> = per_frame
+                .iter()
+                .map(|f| f.prediction.gait.probabilities)
+                .collect();
             let phases = settings.decoder.decode(&p)?;
             let d = settings.decoder;
             let top = d.with(Phases::Raw, d.class_weights).decode(&p)?;
             let decoded = phases.into_iter().zip(top);
             for ((i, f), (phase, top)) in (s.start..=s.end).zip(&per_frame).zip(decoded) {
+                let f = &f.prediction;
                 let (r, l) = (&f.legs.right, &f.legs.left);
                 frames.push(Tracked {
                     frame: i,
