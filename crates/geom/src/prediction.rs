@@ -77,6 +77,18 @@ pub struct Leg {
     pub occluded: bool,
 }
 
+impl Leg {
+    /// A leg without an estimate: NaN position and velocity, confidence 0, occluded.
+    pub const NONE: Leg = Leg {
+        x: f64::NAN,
+        y: f64::NAN,
+        vx: f64::NAN,
+        vy: f64::NAN,
+        confidence: 0.0,
+        occluded: true,
+    };
+}
+
 /// The gait phase of one scan, with the probability of each phase.
 ///
 /// In JSON `{"phase": "LS/RW", "code": 2, "probabilities": [..]}`: the phase's name and its code
@@ -185,14 +197,7 @@ mod tests {
     #[test]
     fn the_line_of_a_leg_without_an_estimate_is_exactly_the_documented_one() {
         let mut p = sample();
-        p.legs.left = Leg {
-            x: f64::NAN,
-            y: f64::NAN,
-            vx: f64::NAN,
-            vy: f64::NAN,
-            confidence: 0.0,
-            occluded: true,
-        };
+        p.legs.left = Leg::NONE;
         let text = serde_json::to_string(&p).unwrap();
         let want = concat!(
             r#"{"timestamp_ms":1028,"host_time_ns":1700000000123456789,"segment":2,"legs":{"#,

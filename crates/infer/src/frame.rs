@@ -23,22 +23,14 @@ pub struct Frame {
 impl Default for Frame {
     /// No estimate yet: NaN legs, occluded, confidence 0, the gait of all-zero logits.
     fn default() -> Self {
-        let leg = Leg {
-            x: f64::NAN,
-            y: f64::NAN,
-            vx: f64::NAN,
-            vy: f64::NAN,
-            confidence: 0.0,
-            occluded: true,
-        };
         Frame {
             prediction: Prediction {
                 timestamp_ms: 0,
                 host_time_ns: 0,
                 segment: 0,
                 legs: Legs {
-                    right: leg,
-                    left: leg,
+                    right: Leg::NONE,
+                    left: Leg::NONE,
                 },
                 gait: gait_of(&[0.0; 4]),
                 latency_us: 0,

@@ -146,31 +146,15 @@ pub struct Diagnostics {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use geom::GaitState;
 
     fn sample() -> Prediction {
-        let leg = |x: f64, occluded| Leg {
-            x,
-            y: 0.6,
-            vx: 0.01,
-            vy: -0.4,
-            confidence: 0.93,
-            occluded,
-        };
-        Prediction {
-            timestamp_ms: 1028,
-            host_time_ns: 1_700_000_000_123_456_789,
-            segment: 2,
-            legs: Legs {
-                right: leg(-0.11, false),
-                left: leg(0.12, true),
-            },
-            gait: Gait {
-                phase: GaitState::LsRw,
-                probabilities: [0.05, 0.8, 0.1, 0.05],
-            },
-            latency_us: 812,
-        }
+        serde_json::from_str(concat!(
+            r#"{"timestamp_ms":1028,"host_time_ns":1700000000123456789,"segment":2,"legs":{"#,
+            r#""right":{"x":-0.11,"y":0.6,"vx":0.01,"vy":-0.4,"confidence":0.93,"occluded":false},"#,
+            r#""left":{"x":0.12,"y":0.6,"vx":0.01,"vy":-0.4,"confidence":0.93,"occluded":true}},"#,
+            r#""gait":{"phase":"LS/RW","code":2,"probabilities":[0.05,0.8,0.1,0.05]},"latency_us":812}"#
+        ))
+        .unwrap()
     }
 
     #[test]
