@@ -161,6 +161,20 @@ impl Gait {
         gait_state(self.phase, self.subject.stance, self.subject.asymmetry)
     }
 
+    /// How far each leg (right, left) is through its swing (LS/RW for the right, RS/LW for the
+    /// left), in `[0, 1)`; `None` for a leg in stance.
+    pub fn swing_progress(&self) -> [Option<f64>; 2] {
+        let s = &self.subject;
+        let half_ds = (s.stance - 0.5) / 2.0;
+        let forward = (1.0 + s.asymmetry) / 2.0;
+        let p = self.phase();
+        let within = |a: f64, b: f64| (a..b).contains(&p).then(|| (p - a) / (b - a));
+        [
+            within(half_ds, forward - half_ds),
+            within(forward + half_ds, 1.0 - half_ds),
+        ]
+    }
+
     /// Current lateral separation and summed excursion of both legs, metres.
     pub fn separation_and_excursion(&self) -> (f64, f64) {
         let s = &self.subject;
@@ -261,6 +275,26 @@ mod tests {
         let shares = counts.map(|c| c as f64 / n as f64);
         for (got, want) in shares.iter().zip([0.15, 0.4, 0.15, 0.3]) {
             assert!((got - want).abs() < 1e-3, "{shares:?}");
+        }
+    }
+
+    #[test]
+    fn swing_progress_runs_through_each_legs_swing_phase() {
+        let mut rng = StdRng::seed_from_u64(4);
+        let mut gait = Gait::new(&GaitOptions::default(), &mut rng);
+        let mut last = [None::<f64>; 2];
+        for _ in 0..2000 {
+            gait.advance(0.01, &mut rng);
+            let swing = gait.swing_progress();
+            let state = gait.state();
+            assert_eq!(swing[0].is_some(), state == GaitState::LsRw, "{state:?}");
+            assert_eq!(swing[1].is_some(), state == GaitState::RsLw, "{state:?}");
+            for (s, l) in swing.iter().zip(&last) {
+                if let (Some(s), Some(l)) = (s, l) {
+                    assert!((0.0..1.0).contains(s) && s > l, "{s} after {l}");
+                }
+            }
+            last = swing;
         }
     }
 

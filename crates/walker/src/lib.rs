@@ -5,9 +5,11 @@
 //! directions, an occlusion-heavy option, 2 mm range noise, faulty trails at grazing incidence,
 //! gait states from the right leg's phase) and adds what real scans have: cadence and step length
 //! that vary within a walk, asymmetric gait, elliptical shins and trousers, the walker's own frame,
-//! corridor walls, a bystander, and dropped returns. Beams are cast with [`geom::Mounting::beam`]
-//! and points recovered with [`geom::ScanGeometry::points_into`], the conventions runtime and
-//! training use. Everything is deterministic given [`Options::seed`].
+//! corridor walls, a bystander, and dropped returns. Optionally the walker turns
+//! ([`TurnOptions`]) and the stance feet drift in its frame as they do on a real floor. Beams are
+//! cast with [`geom::Mounting::beam`] and points recovered with
+//! [`geom::ScanGeometry::points_into`], the conventions runtime and training use. Everything is
+//! deterministic given [`Options::seed`].
 //!
 //! ```
 //! use walker::{simulate, Options, Walk};
@@ -35,10 +37,12 @@ mod laser;
 pub mod options;
 pub mod record;
 mod scene;
+mod schedule;
 pub mod settings;
 mod shape;
 mod span;
 pub mod truth;
+mod turning;
 pub mod walk;
 mod wander;
 
@@ -47,7 +51,7 @@ pub use gait::{gait_state, stride_profile};
 pub use laser::NO_RETURN;
 pub use options::{
     BodyOptions, ClutterOptions, GaitOptions, HeadingOptions, LaserOptions, Options, Span,
-    TrailOptions,
+    TrailOptions, TurnOptions,
 };
 pub use record::{simulate, Simulated};
 pub use settings::Settings;

@@ -4,6 +4,7 @@
 //! amplitude, leg separation and the user's distance wander slowly around the drawn values.
 
 use crate::error::{check_in, WalkerError};
+pub use crate::schedule::{TurnOptions, MAX_YAW_RATE_DEG_S};
 pub use crate::span::Span;
 use geom::{BoundingBox, Mounting};
 use hokuyo::Model;
@@ -187,6 +188,11 @@ impl ClutterOptions {
 }
 
 /// Walking direction relative to the walker's axis.
+///
+/// The thesis draws directions for variety; read physically, walking at an angle to the
+/// walker's axis means a walker that slides sideways (its stance feet drift sideways in its
+/// frame), which the gait analysis's turn detector cannot tell from a turn. Set
+/// `max_target_deg` to 0 for a user straight behind a walker that does not slide.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeadingOptions {
     /// Targets are drawn from `[−max, max]`, degrees. Default 45.
@@ -236,6 +242,9 @@ pub struct Options {
     pub clutter: ClutterOptions,
     /// Walking direction.
     pub heading: HeadingOptions,
+    /// The walker's turns; `None` (the default): it rolls straight on, and the walk is the
+    /// same, bit for bit, as before turns existed.
+    pub turns: Option<TurnOptions>,
     /// Distance from the shin's true centre towards the sensor at which the label is placed,
     /// metres. Default 0.025, which reproduces the real LTGAD annotations (a median 1-3 cm from the
     /// nearest laser point, 3-5 cm behind the leg's nearest point along `y`) with the default
@@ -261,6 +270,7 @@ impl Default for Options {
             laser: LaserOptions::default(),
             clutter: ClutterOptions::default(),
             heading: HeadingOptions::default(),
+            turns: None,
             centre_offset: 0.025,
             crop_to_box: true,
         }
@@ -336,6 +346,9 @@ impl Options {
         check_in("heading.max_target_deg", h.max_target_deg, 0.0, 80.0)?;
         h.retarget_s.check("heading.retarget_s", 0.05, 3600.0)?;
         check_in("heading.approach_s", h.approach_s, 0.0, 60.0)?;
+        if let Some(t) = &self.turns {
+            t.validate()?;
+        }
         check_in("margin", self.margin, 0.0, 0.5)?;
         check_in("centre_offset", self.centre_offset, 0.0, 0.2)?;
         Ok(())
@@ -372,5 +385,23 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("shorter swing"));
+        let mut o = Options {
+            turns: Some(TurnOptions {
+                angle_deg: 180.0,
+                duration_s: 2.0,
+                ..TurnOptions::default()
+            }),
+            ..Options::default()
+        };
+        assert!(o.validate().unwrap_err().to_string().contains("60°/s"));
+        o.turns = Some(TurnOptions {
+            every_s: 3.0,
+            ..TurnOptions::default()
+        });
+        assert!(o
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("turns.every_s"));
     }
 }

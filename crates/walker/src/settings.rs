@@ -2,7 +2,7 @@
 //! `ltgad dataset generate` and the binding's `ltgad.simulate`.
 
 use crate::error::WalkerError;
-use crate::options::{ClutterOptions, Options, Span, TrailOptions};
+use crate::options::{ClutterOptions, Options, Span, TrailOptions, TurnOptions};
 use hokuyo::Model;
 
 /// The simulator options exposed to users. Every `None` keeps the value of the base set-up
@@ -42,6 +42,12 @@ pub struct Settings {
     pub margin: Option<f64>,
     /// [`Options::crop_to_box`].
     pub crop_to_box: Option<bool>,
+    /// The walker's turns ([`Options::turns`]); `None`: it rolls straight on.
+    pub turns: Option<TurnOptions>,
+    /// Largest walking direction relative to the walker's axis, degrees
+    /// ([`crate::HeadingOptions::max_target_deg`]); 0: the user walks straight behind the
+    /// walker, whose stance feet then only drift sideways while it turns.
+    pub max_heading_deg: Option<f64>,
 }
 
 impl Settings {
@@ -79,6 +85,8 @@ impl Settings {
         );
         set(&mut o.margin, self.margin);
         set(&mut o.crop_to_box, self.crop_to_box);
+        set(&mut o.turns, self.turns.clone().map(Some));
+        set(&mut o.heading.max_target_deg, self.max_heading_deg);
         o.validate()?;
         Ok(o)
     }
@@ -125,6 +133,8 @@ mod tests {
             clutter: Some(true),
             margin: Some(0.05),
             crop_to_box: Some(false),
+            turns: Some(TurnOptions::default()),
+            max_heading_deg: Some(0.0),
         };
         let o = s.options().unwrap();
         assert_eq!((o.frames, o.seed, o.model), (12, 9, Model::Utm30lx));
@@ -141,6 +151,8 @@ mod tests {
         assert_eq!(o.clutter, ClutterOptions::default());
         assert_eq!(o.margin, 0.05);
         assert!(!o.crop_to_box);
+        assert_eq!(o.turns, Some(TurnOptions::default()));
+        assert_eq!(o.heading.max_target_deg, 0.0);
         let off = Settings {
             trails: Some(false),
             clutter: Some(false),

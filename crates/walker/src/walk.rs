@@ -7,6 +7,7 @@ use crate::heading::Heading;
 use crate::laser::Laser;
 use crate::options::Options;
 use crate::scene::Scene;
+use crate::turning::Turning;
 use geom::{GaitState, LegCentres, Mounting, ScanGeometry};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -30,6 +31,10 @@ pub struct Truth {
     pub heading: f64,
     /// The right leg's phase, cycles in `[0, 1)` (0 with the right leg furthest back).
     pub phase: f64,
+    /// The walker's own heading in the world, radians from its heading at the first scan,
+    /// counter-clockwise seen from above (positive: it turned left); 0 without
+    /// [`Options::turns`].
+    pub walker_heading: f64,
 }
 
 impl Truth {
@@ -53,6 +58,7 @@ pub struct Walk {
     heading: Heading,
     legs: [LegBody; 2],
     scene: Scene,
+    turning: Option<Turning>,
     /// Allowed region for true centres: the box less the margin and the label offset.
     region: [f64; 4],
     motion: StdRng,
@@ -106,6 +112,7 @@ impl Walk {
             heading,
             legs,
             scene,
+            turning: options.turns.as_ref().map(Turning::new),
             region,
             motion,
             clutter,
@@ -184,7 +191,13 @@ impl Walk {
         let (sep, excursion) = self.gait.separation_and_excursion();
         self.heading.advance(dt, sep, excursion, &mut self.motion);
         let heading = self.heading.angle();
-        let placed = self.gait.place(heading, self.region);
+        let mut placed = self.gait.place(heading, self.region);
+        let mut walker_heading = 0.0;
+        if let Some(turning) = &mut self.turning {
+            let swing = self.gait.swing_progress();
+            placed.legs = turning.apply(dt, placed.legs, swing, self.region);
+            walker_heading = turning.heading();
+        }
         let phase = self.gait.phase();
         let shapes = [
             self.legs[0].shape(placed.legs[0], heading, phase),
@@ -205,6 +218,7 @@ impl Walk {
             leg_points,
             heading,
             phase,
+            walker_heading,
         };
         self.index += 1;
         self.last_ms = Some(time_ms);
