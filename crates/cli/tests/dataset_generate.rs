@@ -149,3 +149,68 @@ fn options_change_the_output_and_bad_values_are_refused() {
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn turn_flags_make_the_walker_turn_as_the_simulator_would() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("turns");
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--frames",
+        "400",
+        "--seed",
+        "2",
+        "--turn-every",
+        "6",
+        "--turn-first",
+        "2",
+        "--turn-deg",
+        "-60",
+        "--turn-s",
+        "3",
+        "--turn-same-way",
+        "--max-heading-deg",
+        "0",
+    ]);
+    common::ok(&out);
+    let back = dataset::read_recording(&dir).unwrap();
+    let mut options = walker::Options {
+        frames: 400,
+        seed: 2,
+        turns: Some(walker::TurnOptions {
+            first_s: 2.0,
+            every_s: 6.0,
+            angle_deg: -60.0,
+            duration_s: 3.0,
+            alternate: false,
+        }),
+        ..walker::Options::default()
+    };
+    options.heading.max_target_deg = 0.0;
+    let sim = walker::simulate(&options).unwrap();
+    assert_eq!(back.centers(), sim.recording.centers());
+    assert_eq!(back.points(), sim.recording.points());
+    options.turns = None;
+    let straight = walker::simulate(&options).unwrap();
+    assert_ne!(back.centers(), straight.recording.centers(), "it turned");
+
+    // The turn's shape needs the schedule; a turn faster than the simulator's limit is refused.
+    let out = ltgad(&["dataset", "generate", "--out", "x", "--turn-deg", "45"]);
+    assert!(common::failed(&out, 2).contains("--turn-every"));
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--turn-every",
+        "10",
+        "--turn-deg",
+        "180",
+        "--turn-s",
+        "1",
+    ]);
+    assert!(common::failed(&out, 1).contains("turns.angle_deg"));
+}

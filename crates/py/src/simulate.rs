@@ -5,7 +5,7 @@ use crate::recording::Recording;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use walker::Settings;
+use walker::{Settings, TurnOptions};
 
 /// The keyword options `simulate` understands, each with what it sets.
 const OPTIONS: &[(&str, &str)] = &[
@@ -48,7 +48,33 @@ const OPTIONS: &[(&str, &str)] = &[
         "crop_to_box",
         "bool: keep only points inside the box, like the real recordings",
     ),
+    (
+        "max_heading_deg",
+        "float: largest walking direction relative to the walker's axis, degrees (0: straight behind it)",
+    ),
+    (
+        "turn_every_s",
+        "float: the walker turns every this many seconds (any turn_* option turns it on; the others keep their defaults)",
+    ),
+    (
+        "turn_deg",
+        "float: heading change of each turn, degrees, positive to the left (default 90)",
+    ),
+    ("turn_s", "float: duration of each turn, seconds (default 4)"),
+    (
+        "turn_first_s",
+        "float: when the first turn starts, seconds (default 5)",
+    ),
+    (
+        "turn_alternate",
+        "bool: turn left and right by turns (default true)",
+    ),
 ];
+
+/// The walker's turns, switched on with their defaults by the first `turn_*` option.
+fn turns(settings: &mut Settings) -> &mut TurnOptions {
+    settings.turns.get_or_insert_with(TurnOptions::default)
+}
 
 fn apply(settings: &mut Settings, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
     match key {
@@ -64,6 +90,12 @@ fn apply(settings: &mut Settings, key: &str, value: &Bound<'_, PyAny>) -> PyResu
         "cadence_variation" => settings.cadence_variation = Some(value.extract()?),
         "margin" => settings.margin = Some(value.extract()?),
         "crop_to_box" => settings.crop_to_box = Some(value.extract()?),
+        "max_heading_deg" => settings.max_heading_deg = Some(value.extract()?),
+        "turn_every_s" => turns(settings).every_s = value.extract()?,
+        "turn_deg" => turns(settings).angle_deg = value.extract()?,
+        "turn_s" => turns(settings).duration_s = value.extract()?,
+        "turn_first_s" => turns(settings).first_s = value.extract()?,
+        "turn_alternate" => turns(settings).alternate = value.extract()?,
         other => {
             let known: Vec<String> = OPTIONS
                 .iter()
@@ -81,8 +113,10 @@ fn apply(settings: &mut Settings, key: &str, value: &Bound<'_, PyAny>) -> PyResu
 /// A labelled walk from the walker simulator, deterministic by seed.
 ///
 /// Options: clean, stance_fraction, centre_offset, noise_sigma, drop_probability, trails, clutter,
-/// asymmetry, cadence_spm, cadence_variation, margin, crop_to_box (see the error of an unknown
-/// option for what each does); unset ones keep the simulator's defaults (`walker::Settings`).
+/// asymmetry, cadence_spm, cadence_variation, margin, crop_to_box, max_heading_deg, and the
+/// walker's turns turn_every_s, turn_deg, turn_s, turn_first_s, turn_alternate (see the error of
+/// an unknown option for what each does); unset ones keep the simulator's defaults
+/// (`walker::Settings`).
 /// `sensor` None is the simulator's default model.
 /// The result carries `leg_hits`: laser points on each leg per frame (0 = hidden).
 #[pyfunction]

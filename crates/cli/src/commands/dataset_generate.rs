@@ -1,11 +1,14 @@
 //! `ltgad dataset generate --out DIR --frames N --seed S [--sensor MODEL] [--occlusions] ...`:
 //! a labelled LTGAD recording from the walker simulator (one tracking and one gait segment over
 //! all frames). `--truth` adds walker_truth.csv, which the LTGAD format has no place for.
+//! `--turn-every S` makes the walker turn (by `--turn-deg`, over `--turn-s`) every S seconds from
+//! `--turn-first` on, left and right by turns; without it the walker rolls straight on and the
+//! recording is the same as before turns existed.
 
 use anyhow::{Context, Result};
 use scip::Model;
 use std::path::PathBuf;
-use walker::{simulate, Options, Settings};
+use walker::{simulate, Options, Settings, TurnOptions};
 
 /// Options.
 #[derive(Debug, clap::Args)]
@@ -62,6 +65,33 @@ pub struct Args {
     /// Keep points outside the bounding box (walls, far clutter) instead of cropping to it.
     #[arg(long)]
     pub keep_all_points: bool,
+    /// Make the walker turn every S seconds (from one turn's start to the next): its stance
+    /// feet then drift in its frame as on a real floor. Default: no turns.
+    #[arg(long, value_name = "S")]
+    pub turn_every: Option<f64>,
+    /// Heading change of each turn, degrees, positive to the left; turns alternate left and
+    /// right unless --turn-same-way. Default: the simulator's (90).
+    #[arg(
+        long,
+        value_name = "D",
+        allow_negative_numbers = true,
+        requires = "turn_every"
+    )]
+    pub turn_deg: Option<f64>,
+    /// Duration of each turn, seconds (constant yaw rate, at most 60°/s). Default: the
+    /// simulator's (4).
+    #[arg(long, value_name = "S", requires = "turn_every")]
+    pub turn_s: Option<f64>,
+    /// When the first turn starts, seconds from the first frame. Default: the simulator's (5).
+    #[arg(long, value_name = "S", requires = "turn_every")]
+    pub turn_first: Option<f64>,
+    /// Every turn the same way (the sign of --turn-deg) instead of left and right by turns.
+    #[arg(long, requires = "turn_every")]
+    pub turn_same_way: bool,
+    /// Largest walking direction relative to the walker's axis, degrees (the simulator draws
+    /// directions up to 45° for variety; 0: the user walks straight behind the walker).
+    #[arg(long, value_name = "D")]
+    pub max_heading_deg: Option<f64>,
     /// Also write walker_truth.csv: per frame the true shin centres
     /// `x_right,y_right,x_left,y_left` (before the label offset) and the number of laser points on
     /// the right and the left leg (0 = hidden).
@@ -90,6 +120,17 @@ impl Args {
             trails: off(self.no_trails),
             clutter: off(self.no_clutter),
             crop_to_box: off(self.keep_all_points),
+            turns: self.turn_every.map(|every_s| {
+                let d = TurnOptions::default();
+                TurnOptions {
+                    first_s: self.turn_first.unwrap_or(d.first_s),
+                    every_s,
+                    angle_deg: self.turn_deg.unwrap_or(d.angle_deg),
+                    duration_s: self.turn_s.unwrap_or(d.duration_s),
+                    alternate: !self.turn_same_way,
+                }
+            }),
+            max_heading_deg: self.max_heading_deg,
             ..Settings::default()
         };
         Ok(settings.options()?)
