@@ -2,6 +2,9 @@
 //! options: 96 steps/min without wander, 65 % stance (so 2 · 15 = 30 % double support), a
 //! right forward half-cycle of 55 % (so left and right step times 0.45 and 0.55 of a stride:
 //! a step-time symmetry index of 2 · 0.1 / 1 = 20 %). The UBG-04LX-F01 scans every 28 ms.
+//! The user walks straight behind the walker (`--max-heading-deg 0`): the simulator's default
+//! oblique walking directions make the walker slide sideways, which the turn detector reads as
+//! turns (and so leaves out).
 //!
 //! The HTML test renders the page in headless Chromium (Debian's `chromium`); without it the
 //! test says so and passes, unless `LTGAD_REQUIRE_CHROMIUM=1`.
@@ -32,6 +35,8 @@ fn simulate(dir: &Path) {
         "0.65",
         "--asymmetry",
         "0.1",
+        "--max-heading-deg",
+        "0",
     ]);
     common::ok(&out);
 }
@@ -92,7 +97,8 @@ fn report_json_recovers_the_simulated_gait() {
     let cadence = num(s, "cadence_steps_per_min");
     assert!((cadence - 96.0).abs() <= 2.0, "cadence {cadence}");
     // The issue's target is 3 percentage points; the shipped models (retrained with the issue-8
-    // recipe) read 33.2 % on this walk. Without the class weights undone they read 39.6 %.
+    // recipe) read 30.5 % on this walk (33.2 % on the same seed with oblique walking
+    // directions). Without the class weights undone they read 38.1 % (39.6 %).
     let ds = num(s, "double_support_pct.mean");
     assert!((ds - 30.0).abs() <= 3.5, "double support {ds}");
     let stride = num(s, "stride_time_s.mean");

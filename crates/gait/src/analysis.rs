@@ -3,11 +3,15 @@
 //! Step-based numbers (cadence, step time, step length and width) use every included step;
 //! stride-based numbers (stride time, phase percentages, speed) every included stride. A step
 //! or stride is included unless it has an [`Exclusion`].
+//!
+//! Bouts are straight walking: consecutive included strides. A stop, an implausible stride, a
+//! gap and a turn each end one ([`BoutEnd`]); the walking after a turn starts the next bout.
 
 use crate::phases::{runs, Sample};
 use crate::stats::{symmetry_index, Stat};
 use crate::steps::{events, steps, Event, Exclusion, Foot, Step};
 use crate::strides::{strides, Stride};
+use crate::turns::{mark_steps, turns, Turn};
 use crate::{Config, GaitError};
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +25,8 @@ pub enum BoutEnd {
     Implausible,
     /// The phases are unknown for a while, or the recording has a gap.
     Gap,
+    /// The walker turned (a stride excluded as [`Exclusion::Turn`]).
+    Turn,
     /// The walk ends.
     End,
 }
@@ -64,6 +70,12 @@ pub struct Summary {
     pub steps_excluded: usize,
     /// Walking bouts.
     pub bouts: usize,
+    /// Turns: runs of consecutive turning strides the same way ([`Turn`]).
+    #[serde(default)]
+    pub turns: usize,
+    /// Strides excluded as turns (counted in `strides_excluded`).
+    #[serde(default)]
+    pub turning_strides: usize,
     /// Time in included strides, s.
     pub walking_time_s: f64,
     /// `60 / mean step time`, steps/min.
@@ -113,6 +125,8 @@ pub struct Analysis {
     pub strides: Vec<Stride>,
     /// Walking bouts.
     pub bouts: Vec<Bout>,
+    /// Turns.
+    pub turns: Vec<Turn>,
 }
 
 /// Analyses the walk in `samples`.
@@ -120,6 +134,9 @@ pub fn analyse(samples: &[Sample], config: &Config) -> Result<Analysis, GaitErro
     let runs = runs(samples, config)?;
     let events = events(&runs);
     let mut steps = steps(&runs, &events, samples, config);
+    // Turning steps first, so that they stay out of the steps' median; their strides inherit
+    // the exclusion.
+    mark_steps(&runs, &events, &mut steps, config);
     mark_irregular(&mut steps, |s| s.step_time_s, |s| &mut s.exclusion, config);
     let mut strides = strides(&runs, &events, &steps, config);
     mark_irregular(
@@ -129,13 +146,15 @@ pub fn analyse(samples: &[Sample], config: &Config) -> Result<Analysis, GaitErro
         config,
     );
     let bouts = bouts(&mut strides);
-    let summary = summarise(&steps, &strides, bouts.len());
+    let turns = turns(&strides);
+    let summary = summarise(&steps, &strides, bouts.len(), turns.len());
     Ok(Analysis {
         summary,
         events,
         steps,
         strides,
         bouts,
+        turns,
     })
 }
 
@@ -183,6 +202,7 @@ fn bouts(strides: &mut [Stride]) -> Vec<Bout> {
                 if open {
                     out.last_mut().expect("an open bout").ended_by = match e {
                         Exclusion::Stop => BoutEnd::Stop,
+                        Exclusion::Turn => BoutEnd::Turn,
                         _ => BoutEnd::Implausible,
                     };
                     open = false;
@@ -215,7 +235,7 @@ fn bouts(strides: &mut [Stride]) -> Vec<Bout> {
 }
 
 /// The summary of the included steps and strides.
-fn summarise(steps: &[Step], strides: &[Stride], bouts: usize) -> Summary {
+fn summarise(steps: &[Step], strides: &[Stride], bouts: usize, turns: usize) -> Summary {
     let st: Vec<&Step> = steps.iter().filter(|s| s.exclusion.is_none()).collect();
     let sr: Vec<&Stride> = strides.iter().filter(|s| s.exclusion.is_none()).collect();
     let of_steps = |foot: Option<Foot>, f: fn(&Step) -> Option<f64>| {
@@ -264,6 +284,11 @@ fn summarise(steps: &[Step], strides: &[Stride], bouts: usize) -> Summary {
             step_length_pct: symmetry_index(mean(step_length_left_m), mean(step_length_right_m)),
         },
         bouts,
+        turns,
+        turning_strides: strides
+            .iter()
+            .filter(|s| s.exclusion == Some(Exclusion::Turn))
+            .count(),
     }
 }
 

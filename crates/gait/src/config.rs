@@ -20,6 +20,19 @@ pub struct Config {
     /// is irregular: typically a missed or a spurious double support, which doubles or halves
     /// one cycle. Applied from five steps or strides on. Default 1.6.
     pub max_ratio: f64,
+    /// A stride whose heading changes by more than this (degrees, either way) is a turn and is
+    /// left out of the summaries with its steps (see [`crate::turns`]). Default 20°: the IMU
+    /// turn detectors of the gait literature call a turn a rotation of the body of at least
+    /// 45° with a yaw rate above about 15°/s, which over a 1.2-1.3 s stride is 18-20°; a 90°
+    /// turn with a rollator takes two to four strides, so 20-45° each, while walking straight
+    /// down a corridor corrects the heading by a few degrees per stride. 20° keeps those
+    /// corrections, and the estimate's noise on tracked shins (a few degrees per stride), out.
+    pub turn_deg: f64,
+    /// Fewest stance-leg positions with finite coordinates a single support needs for a yaw rate
+    /// (see [`crate::turns::yaw_rate`]); fewer, and the step and its stride have no heading.
+    /// Default 5 (125 ms at 40 Hz, under a third of a single support; a 10 Hz sensor sees 4-5
+    /// frames of a single support, so some of its steps have none). At least 3.
+    pub turn_min_samples: usize,
 }
 
 impl Default for Config {
@@ -30,12 +43,15 @@ impl Default for Config {
             min_step_s: 0.2,
             min_stride_s: 0.5,
             max_ratio: 1.6,
+            turn_deg: 20.0,
+            turn_min_samples: 5,
         }
     }
 }
 
 impl Config {
-    /// Checks every field is positive and finite, and the minima are below the stop.
+    /// Checks every field is positive and finite, the minima are below the stop, the turn
+    /// threshold is in `(0, 180]` degrees and a yaw rate needs at least 3 samples.
     pub fn validate(&self) -> Result<(), GaitError> {
         let fields = [
             ("max_gap_s", self.max_gap_s),
@@ -50,6 +66,20 @@ impl Config {
                 field: "max_ratio",
                 value: self.max_ratio,
                 expected: "a number above 1",
+            });
+        }
+        if !(self.turn_deg.is_finite() && self.turn_deg > 0.0 && self.turn_deg <= 180.0) {
+            return Err(GaitError::BadConfig {
+                field: "turn_deg",
+                value: self.turn_deg,
+                expected: "a number of degrees in (0, 180]",
+            });
+        }
+        if self.turn_min_samples < 3 {
+            return Err(GaitError::BadConfig {
+                field: "turn_min_samples",
+                value: self.turn_min_samples as f64,
+                expected: "at least 3 samples",
             });
         }
         if self.min_step_s >= self.stop_s {
@@ -99,5 +129,21 @@ mod tests {
         .validate()
         .unwrap_err();
         assert!(e.to_string().contains("below stop_s"), "{e}");
+        for turn_deg in [0.0, -5.0, 190.0, f64::INFINITY] {
+            let e = Config {
+                turn_deg,
+                ..Config::default()
+            }
+            .validate()
+            .unwrap_err();
+            assert!(e.to_string().contains("turn_deg"), "{e}");
+        }
+        let e = Config {
+            turn_min_samples: 2,
+            ..Config::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("turn_min_samples"), "{e}");
     }
 }

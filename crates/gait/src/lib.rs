@@ -2,7 +2,8 @@
 //! times) and tracked leg centres, the gait events (entries into each double support), steps,
 //! strides, walking bouts, cadence, step and stride times, stance / swing / double-support
 //! percentages, step length and width, walking speed, left/right symmetry and variability; and
-//! the smoothers that make per-frame phases follow the chain LDS → LS/RW → RDS → RS/LW.
+//! the smoothers that make per-frame phases follow the chain LDS → LS/RW → RDS → RS/LW. Turns,
+//! found from the stance feet's drift in the walker frame, are excluded and counted.
 //!
 //! Step length, step width and speed come from the shins the laser sees at about 40 cm height,
 //! not from the feet: shins are closer together than feet in double support, so step length
@@ -12,6 +13,7 @@
 //! - [`phases`]: the input [`Sample`] and the phase runs.
 //! - [`steps`]: gait events and steps.
 //! - [`strides`]: strides and their phase percentages.
+//! - [`turns`]: the walker's yaw rate from the stance feet, and the strides taken while turning.
 //! - [`stats`]: mean / sd / CV and the symmetry index.
 //! - [`analysis`]: the whole analysis and its summary.
 //! - [`smooth`]: the online (fixed-lag) and offline (Viterbi) chain smoothers.
@@ -45,6 +47,7 @@ pub mod smooth;
 pub mod stats;
 pub mod steps;
 pub mod strides;
+pub mod turns;
 
 pub use analysis::{analyse, Analysis, Bout, BoutEnd, Summary, Symmetry};
 pub use config::Config;
@@ -55,3 +58,4 @@ pub use smooth::{smooth, unweight, viterbi, ChainConfig, ChainSmoother};
 pub use stats::{symmetry_index, Stat};
 pub use steps::{events, steps, Event, Exclusion, Foot, Step};
 pub use strides::{strides, Stride};
+pub use turns::{yaw_rate, Direction, Turn};

@@ -1,9 +1,10 @@
 //! Gait events and steps: an event is an entry into a double support (LDS: the left foot has
 //! just landed in front; RDS: the right foot), a step runs from one event to the next and is named
 //! by the foot that lands at its end. Step length and width are measured during the landing
-//! double support.
+//! double support, the walker's yaw rate during the single support (see [`crate::turns`]).
 
 use crate::phases::{Run, Sample};
+use crate::turns::yaw_rate;
 use crate::Config;
 use geom::GaitState;
 use serde::Serialize;
@@ -41,6 +42,9 @@ pub enum Exclusion {
     TooShort,
     /// Far from the walk's median (see [`Config::max_ratio`]).
     Irregular,
+    /// Taken while the walker turned: the stride's heading changes by more than
+    /// [`Config::turn_deg`] (see [`crate::turns`]).
+    Turn,
 }
 
 /// An entry into a double support.
@@ -93,6 +97,12 @@ pub struct Step {
     pub step_length_m: Option<f64>,
     /// Lateral separation of the shins during the landing double support, m.
     pub step_width_m: Option<f64>,
+    /// The walker's yaw rate during the step's single support, from the stance leg's lateral
+    /// drift, degrees/s, positive to the left (see [`crate::turns::yaw_rate`]); `None` when the
+    /// phases are out of order or too few stance-leg positions are finite.
+    pub yaw_rate_deg_s: Option<f64>,
+    /// `yaw_rate_deg_s · step_time_s`: the walker's heading change over the step, degrees.
+    pub heading_change_deg: Option<f64>,
     /// Why it is left out of the summaries, if it is.
     pub exclusion: Option<Exclusion>,
     /// Index of its start event.
@@ -148,6 +158,11 @@ pub fn steps(runs: &[Run], events: &[Event], samples: &[Sample], config: &Config
                 None
             };
             let (step_length_m, step_width_m) = separation(&runs[b.run], b.foot, samples);
+            // In order, the step's one single support is the run after its start.
+            let yaw_rate_deg_s = (chain == expected)
+                .then(|| yaw_rate(&runs[a.run + 1], samples, config))
+                .flatten()
+                .map(f64::to_degrees);
             Step {
                 foot: b.foot,
                 start_s: a.time_s,
@@ -155,6 +170,8 @@ pub fn steps(runs: &[Run], events: &[Event], samples: &[Sample], config: &Config
                 step_time_s,
                 step_length_m,
                 step_width_m,
+                yaw_rate_deg_s,
+                heading_change_deg: yaw_rate_deg_s.map(|w| w * step_time_s),
                 exclusion,
                 start_event: k,
                 start_run: a.run,

@@ -1,12 +1,15 @@
 //! Strides: from one LDS entry (left foot lands) to the next, made of a right step and a left
 //! step, with their phase percentages. Within a stride the left foot is in stance during LDS,
-//! LS/RW and RDS and swings in RS/LW; the right foot swings in LS/RW and stands otherwise.
+//! LS/RW and RDS and swings in RS/LW; the right foot swings in LS/RW and stands otherwise. A
+//! stride whose heading changes by more than [`Config::turn_deg`] is a turn (see
+//! [`crate::turns`]).
 
 use crate::phases::Run;
 use crate::steps::{Event, Exclusion, Foot, Step};
 use crate::Config;
 use geom::GaitState;
 use serde::Serialize;
+use std::ops::Range;
 
 /// One stride and its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -43,6 +46,12 @@ pub struct Stride {
     pub step_width_m: Option<f64>,
     /// Stride length (both step lengths) over stride time, m/s.
     pub speed_m_per_s: Option<f64>,
+    /// The walker's heading change over the stride, degrees, positive to the left: the yaw rate
+    /// of each step integrated over it ([`Step::heading_change_deg`]), summed; `None` unless
+    /// both steps have one (see [`crate::turns`]).
+    pub heading_change_deg: Option<f64>,
+    /// `heading_change_deg / stride_time_s`: the walker's mean yaw rate, degrees/s.
+    pub yaw_rate_deg_s: Option<f64>,
     /// Why it is left out of the summaries, if it is.
     pub exclusion: Option<Exclusion>,
     /// Index of its walking bout (included strides only).
@@ -52,25 +61,33 @@ pub struct Stride {
 /// The strides between consecutive LDS entries of one stretch. `events` and `steps` are those
 /// of [`crate::steps::events`] and [`crate::steps::steps`] over the same runs.
 pub fn strides(runs: &[Run], events: &[Event], steps: &[Step], config: &Config) -> Vec<Stride> {
+    groups(events, steps)
+        .into_iter()
+        .map(|g| stride(runs, &steps[g], config))
+        .collect()
+}
+
+/// The steps of each stride, as index ranges into `steps`: those starting at the events from
+/// one LDS entry up to the next one of the same stretch.
+pub(crate) fn groups(events: &[Event], steps: &[Step]) -> Vec<Range<usize>> {
     let lds: Vec<usize> = (0..events.len())
         .filter(|&k| events[k].foot == Foot::Left)
         .collect();
     lds.windows(2)
         .filter(|w| events[w[0]].stretch == events[w[1]].stretch)
         .map(|w| {
-            // Every pair of consecutive events of a stretch is a step, so these are contiguous.
-            let inside: Vec<Step> = steps
-                .iter()
-                .filter(|s| (w[0]..w[1]).contains(&s.start_event))
-                .copied()
-                .collect();
-            stride(runs, &inside, config)
+            // Every pair of consecutive events of a stretch is a step, and steps are in event
+            // order, so the stride's steps are contiguous (and there is at least one).
+            let inside = |s: &Step| (w[0]..w[1]).contains(&s.start_event);
+            let first = steps.iter().position(inside).expect("a step per stride");
+            let n = steps[first..].iter().take_while(|s| inside(s)).count();
+            first..first + n
         })
         .collect()
 }
 
 /// One stride over `steps` (a right step and a left step when the phases are in order).
-fn stride(runs: &[Run], steps: &[Step], config: &Config) -> Stride {
+pub(crate) fn stride(runs: &[Run], steps: &[Step], config: &Config) -> Stride {
     let (first, last) = (&steps[0], &steps[steps.len() - 1]);
     let start_s = first.start_s;
     let end_s = last.end_s;
@@ -82,12 +99,22 @@ fn stride(runs: &[Run], steps: &[Step], config: &Config) -> Stride {
         chain.push(r.state);
     }
     let in_order = steps.len() == 2 && chain == GaitState::ALL;
+    let heading_change_deg = if in_order {
+        steps[0]
+            .heading_change_deg
+            .zip(steps[1].heading_change_deg)
+            .map(|(a, b)| a + b)
+    } else {
+        None
+    };
     let exclusion = if let Some(e) = steps.iter().find_map(|s| s.exclusion) {
         Some(e)
     } else if !in_order {
         Some(Exclusion::OutOfOrder)
     } else if t < config.min_stride_s {
         Some(Exclusion::TooShort)
+    } else if heading_change_deg.is_some_and(|h| h.abs() > config.turn_deg) {
+        Some(Exclusion::Turn)
     } else {
         None
     };
@@ -124,6 +151,8 @@ fn stride(runs: &[Run], steps: &[Step], config: &Config) -> Stride {
         step_length_left_m: length_l,
         step_width_m: width,
         speed_m_per_s: length_r.zip(length_l).map(|(a, b)| (a + b) / t),
+        heading_change_deg,
+        yaw_rate_deg_s: heading_change_deg.map(|h| h / t),
         exclusion,
         bout: None,
     }

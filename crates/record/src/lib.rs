@@ -11,7 +11,7 @@
 //! | `/legs/track` | `ltgad.LegTrack` | positions, velocities, confidences, occlusion, segment, latency |
 //! | `/gait` | `ltgad.Gait` | phase, code and the four probabilities |
 //! | `/diagnostics` | `ltgad.Diagnostics` | driver counters, link events, latency percentiles |
-//! | `/gait/parameters` | `ltgad.GaitParameters` | cadence, step/stride times, phase percentages, step length/width, speed, symmetry and variability of the last minute of walking, after every stride |
+//! | `/gait/parameters` | `ltgad.GaitParameters` | cadence, step/stride times, phase percentages, step length/width, speed, symmetry, variability and turns of the last minute of walking, after every stride |
 //!
 //! Metadata records: `ltgad` (version, command line, mounting, configuration), `sensor` (`PP`,
 //! `VV` and `II` fields) and `models` (the model spec). Log times are host receive times, never

@@ -50,6 +50,8 @@ fn gait_parameters(p: &record::Prediction, k: usize) -> record::GaitParameters {
         steps: 2 * k + 2,
         steps_excluded: 1,
         bouts: 1,
+        turns: k % 2,
+        turning_strides: k % 2,
         walking_time_s: t * (k + 1) as f64,
         cadence_steps_per_min: Some(120.0 / t),
         stride_time_s: Some(stat(t, 0.05)),
