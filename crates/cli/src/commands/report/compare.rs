@@ -5,7 +5,7 @@
 use super::walk::{samples, Decoder, Phases, Settings, Tracked};
 use anyhow::{Context, Result};
 use dataset::Recording;
-use gait::{Sample, Summary};
+use gait::{Sample, Stride, Summary, Turn};
 use geom::GaitState;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -39,6 +39,10 @@ pub struct Comparison {
     pub frames: usize,
     /// The parameters from the annotated phases (and annotated leg centres).
     pub annotated: Summary,
+    /// The strides of the annotated phases, with their heading changes and exclusions.
+    pub annotated_strides: Vec<Stride>,
+    /// The turns of the annotated phases and centres.
+    pub annotated_turns: Vec<Turn>,
     /// Per decoder: `raw`, `online` (the report's lag), `offline`, each also `+unweighted` (the
     /// training class weights undone); `online@N`: lag N frames with the report's weighting.
     pub decoders: BTreeMap<String, Decoded>,
@@ -67,9 +71,9 @@ pub fn compare(
             }
         })
         .collect();
-    let truth = gait::analyse(&annotated, &settings.config)
-        .with_context(|| format!("analysing the annotations of {}", rec.name))?
-        .summary;
+    let analysis = gait::analyse(&annotated, &settings.config)
+        .with_context(|| format!("analysing the annotations of {}", rec.name))?;
+    let truth = analysis.summary;
     let mut decoders = BTreeMap::new();
     let mut weightings = vec![None];
     if settings.class_weights.is_some() {
@@ -101,6 +105,8 @@ pub fn compare(
     Ok(Comparison {
         frames: frames.iter().filter(|f| labels[f.frame] > 0).count(),
         annotated: truth,
+        annotated_strides: analysis.strides,
+        annotated_turns: analysis.turns,
         decoders,
     })
 }

@@ -1,8 +1,8 @@
 //! `ltgad report [FILE.mcap...] [--data DIR...] [--out report.html] [--json]`: the gait
 //! parameters of walks (recorded by `ltgad run --record`, or LTGAD recordings tracked in batch), as
 //! one self-contained HTML page a physiotherapist reads (summary against typical ranges, leg
-//! trajectories, phase timeline, per-stride table, variability and symmetry, data quality) and
-//! as JSON with the same numbers. Several walks at once are compared side by side.
+//! trajectories, phase timeline, per-stride table with the turns, variability and symmetry, data
+//! quality) and as JSON with the same numbers. Several walks at once are compared side by side.
 
 mod compare;
 mod html;
@@ -76,6 +76,7 @@ struct WalkJson<'a> {
     summary: &'a gait::Summary,
     data_quality: &'a walk::Quality,
     bouts: &'a [gait::Bout],
+    turns: &'a [gait::Turn],
     strides: &'a [gait::Stride],
     steps: &'a [gait::Step],
     vs_annotations: &'a Option<compare::Comparison>,
@@ -150,6 +151,7 @@ pub fn run(args: Args) -> Result<()> {
                     summary: &w.analysis.summary,
                     data_quality: &w.quality,
                     bouts: &w.analysis.bouts,
+                    turns: &w.analysis.turns,
                     strides: &w.analysis.strides,
                     steps: &w.analysis.steps,
                     vs_annotations: &w.vs_annotations,

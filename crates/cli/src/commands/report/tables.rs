@@ -29,8 +29,15 @@ separation along the walking direction during double support), step width and th
 derived from them are biased low against foot-based measures: compare them between walks of \
 the same patient, not with foot-based norms.</li>\
 <li>Strides are left out of the summaries when their phases do not follow the chain \
-LDS → LS/RW → RDS → RS/LW, when a step lasts longer than 2 s (a stop) or when they are \
-implausibly short; walking bouts end there.</li>\
+LDS → LS/RW → RDS → RS/LW, when a step lasts longer than 2 s (a stop), when they are \
+implausibly short, or when the walker turned; walking bouts end there.</li>\
+<li>Turns: the laser turns with the walker, so a foot standing on the floor drifts sideways in \
+its view at the walker's yaw rate times the foot's distance from the laser. Each step's yaw \
+rate comes from the stance leg's drift during single support; a stride whose heading changes \
+by more than 20° (about 16°/s, the threshold of trunk-worn turn detectors) is a turn and is \
+left out, with its steps; consecutive turning strides the same way are one turn. The heading \
+column is positive to the left. This assumes a walker that turns about an axis near the laser \
+and does not slide sideways.</li>\
 <li>Gait phases come from a neural network over the tracked legs and are then decoded along \
 the phase chain; their accuracy against annotations on held-out patients is in the project's \
 model card.</li></ul></section>";
@@ -182,8 +189,8 @@ pub fn summary(s: &Summary) -> String {
     }
     let _ = write!(
         h,
-        "</table><p class=\"note\">{} strides in {} walking bouts ({:.1} s of walking), {} left out; {} steps, {} left out. * from the shins at about 40 cm height: biased low, see the notes.</p>",
-        s.strides, s.bouts, s.walking_time_s, s.strides_excluded, s.steps, s.steps_excluded
+        "</table><p class=\"note\">{} strides in {} walking bouts ({:.1} s of walking), {} left out ({} in {} turns); {} steps, {} left out. * from the shins at about 40 cm height: biased low, see the notes.</p>",
+        s.strides, s.bouts, s.walking_time_s, s.strides_excluded, s.turning_strides, s.turns, s.steps, s.steps_excluded
     );
     h
 }
@@ -211,7 +218,9 @@ pub fn quality(w: &Walk) -> String {
     }
     let total = s.strides + s.strides_excluded;
     if total > 0 && s.strides_excluded * 5 > total {
-        warn("More than a fifth of the strides were left out (stops or implausible phases).");
+        warn(
+            "More than a fifth of the strides were left out (stops, turns or implausible phases).",
+        );
     }
     h
 }
@@ -233,20 +242,24 @@ pub fn vs_annotations(c: &Comparison, d: &Decoder) -> String {
     };
     let s = &p.summary;
     format!(
-        "<table><tr><th>over {} labelled frames</th><th>annotated phases</th><th>this report</th><th>difference</th></tr>{}{}{}<tr><td>strides</td><td>{}</td><td>{}</td><td></td></tr><tr><td>phase accuracy</td><td></td><td>{:.1} %</td><td></td></tr></table>",
+        "<table><tr><th>over {} labelled frames</th><th>annotated phases</th><th>this report</th><th>difference</th></tr>{}{}{}<tr><td>strides</td><td>{}</td><td>{}</td><td></td></tr><tr><td>turns (strides)</td><td>{} ({})</td><td>{} ({})</td><td></td></tr><tr><td>phase accuracy</td><td></td><td>{:.1} %</td><td></td></tr></table>",
         c.frames,
         row("cadence (steps/min)", a.cadence_steps_per_min, s.cadence_steps_per_min, p.error.cadence_steps_per_min, 1),
         row("double support (%)", mean(&a.double_support_pct), mean(&s.double_support_pct), p.error.double_support_pct, 1),
         row("stride time (s)", mean(&a.stride_time_s), mean(&s.stride_time_s), p.error.stride_time_s, 3),
         a.strides,
         s.strides,
+        a.turns,
+        a.turning_strides,
+        s.turns,
+        s.turning_strides,
         p.phase_accuracy_pct
     )
 }
 
 /// The per-stride table.
 pub fn strides(strides: &[Stride]) -> String {
-    let mut h = String::from("<table><tr><th>#</th><th>start (s)</th><th>stride time (s)</th><th>cadence</th><th>double support (%)</th><th>stance L / R (%)</th><th>swing L / R (%)</th><th>step time L / R (s)</th><th>step length L / R (m)</th><th>width (m)</th><th>speed (m/s)</th><th>bout</th><th>left out</th></tr>");
+    let mut h = String::from("<table><tr><th>#</th><th>start (s)</th><th>stride time (s)</th><th>cadence</th><th>double support (%)</th><th>stance L / R (%)</th><th>swing L / R (%)</th><th>step time L / R (s)</th><th>step length L / R (m)</th><th>width (m)</th><th>speed (m/s)</th><th>heading (°)</th><th>bout</th><th>left out</th></tr>");
     for (k, s) in strides.iter().enumerate() {
         let reason = s.exclusion.map_or(String::new(), |e| {
             serde_json::to_value(e)
@@ -256,7 +269,7 @@ pub fn strides(strides: &[Stride]) -> String {
         });
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1} / {:.1}</td><td>{:.1} / {:.1}</td><td>{} / {}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1} / {:.1}</td><td>{:.1} / {:.1}</td><td>{} / {}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             k + 1,
             s.start_s,
             s.stride_time_s,
@@ -272,6 +285,7 @@ pub fn strides(strides: &[Stride]) -> String {
             num(s.step_length_right_m, 3),
             num(s.step_width_m, 3),
             num(s.speed_m_per_s, 2),
+            num(s.heading_change_deg, 0),
             s.bout.map_or(String::new(), |b| (b + 1).to_string()),
             esc(&reason)
         );
@@ -288,7 +302,7 @@ pub fn comparison(walks: &[Walk]) -> String {
     }
     h.push_str("</tr>");
     type Row = (&'static str, fn(&Walk) -> String);
-    let rows: [Row; 9] = [
+    let rows: [Row; 10] = [
         ("cadence (steps/min)", |w| {
             num(w.analysis.summary.cadence_steps_per_min, 1)
         }),
@@ -314,6 +328,12 @@ pub fn comparison(walks: &[Walk]) -> String {
             format!(
                 "{} ({})",
                 w.analysis.summary.strides, w.analysis.summary.strides_excluded
+            )
+        }),
+        ("turns (strides)", |w| {
+            format!(
+                "{} ({})",
+                w.analysis.summary.turns, w.analysis.summary.turning_strides
             )
         }),
         ("frames with a leg occluded (%)", |w| {
