@@ -114,6 +114,12 @@ impl GaitChannel {
 
 /// The parameters as the status line shows them.
 pub fn status_text(s: &Summary) -> String {
+    if s.strides == 0 {
+        return format!(
+            "no stride included yet ({} left out, {} turning)",
+            s.strides_excluded, s.turning_strides
+        );
+    }
     let mean = |x: Option<gait::Stat>| x.map_or(f64::NAN, |x| x.mean);
     format!(
         "cadence {:.0}/min stride {:.2} s DS {:.0}% SI {:.0}%",
@@ -132,6 +138,13 @@ mod tests {
     fn the_status_text_names_each_parameter() {
         let stat = |mean| gait::Stat::of([mean]);
         let mut s = gait::analyse(&[], &Config::default()).unwrap().summary;
+        s.strides_excluded = 2;
+        s.turning_strides = 1;
+        assert_eq!(
+            status_text(&s),
+            "no stride included yet (2 left out, 1 turning)"
+        );
+        s.strides = 1;
         s.cadence_steps_per_min = Some(96.4);
         s.stride_time_s = stat(1.245);
         s.double_support_pct = stat(30.2);

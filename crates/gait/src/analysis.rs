@@ -261,7 +261,8 @@ fn summarise(steps: &[Step], strides: &[Stride], bouts: usize, turns: usize) -> 
         strides_excluded: strides.len() - sr.len(),
         steps: st.len(),
         steps_excluded: steps.len() - st.len(),
-        walking_time_s: sr.iter().map(|s| s.stride_time_s).sum(),
+        // Folded from +0: an empty sum of floats is −0.
+        walking_time_s: sr.iter().fold(0.0, |t, s| t + s.stride_time_s),
         cadence_steps_per_min: step_time_s.map(|s| 60.0 / s.mean),
         stride_time_s: of_strides(|s| Some(s.stride_time_s)),
         step_time_s,

@@ -1,6 +1,7 @@
 //! Gait parameters while walking: each frame's phase probabilities go through the fixed-lag
 //! chain smoother; the committed phases of the last `window_s` seconds are analysed again at
-//! every new stride (each committed entry into LDS), so the numbers update once per stride.
+//! every new stride (each committed entry into LDS), so the numbers update once per stride, also
+//! when the window holds no included stride yet (the walk started with a turn, say).
 
 use crate::analysis::{analyse, Summary};
 use crate::phases::Sample;
@@ -57,7 +58,8 @@ impl LiveGait {
         self.latest.as_ref()
     }
 
-    /// Adds one frame; returns the new parameters when a stride has just completed. A change of
+    /// Adds one frame; returns the new parameters when a stride (included or left out) has just
+    /// completed. A change of
     /// `segment`, or a time that does not increase, restarts the smoother (a discontinuity).
     pub fn push(
         &mut self,
@@ -93,7 +95,7 @@ impl LiveGait {
         }
         let samples: Vec<Sample> = self.samples.iter().copied().collect();
         let summary = analyse(&samples, &self.config)?.summary;
-        if summary.strides == 0 {
+        if summary.strides + summary.strides_excluded == 0 {
             return Ok(None);
         }
         self.latest = Some(summary);

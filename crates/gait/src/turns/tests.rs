@@ -507,3 +507,24 @@ fn strides_left_out_for_other_reasons_do_not_split_a_turn() {
     strides[2].start_s += 0.5;
     assert_eq!(turns(&strides).len(), 2, "so does a gap");
 }
+
+#[test]
+fn the_live_analysis_reports_strides_taken_while_turning() {
+    use crate::{ChainConfig, LiveGait};
+    let s = walk(&[30.0, 30.0, 0.0, 0.0]);
+    let chain = ChainConfig {
+        period_s: DT,
+        ..ChainConfig::default()
+    };
+    let mut live = LiveGait::new(&chain, 2, None, Config::default(), 60.0).unwrap();
+    let mut seen = Vec::new();
+    for x in &s {
+        let mut p = [0.0f32; 4];
+        p[x.state.unwrap().index()] = 1.0;
+        if let Some(m) = live.push(x.time_s, p, x.legs, 0).unwrap() {
+            seen.push((m.strides, m.turning_strides, m.turns));
+        }
+    }
+    // One update per stride, the first ones while nothing is included yet.
+    assert_eq!(seen, vec![(0, 1, 1), (0, 2, 1), (1, 2, 1)], "{seen:?}");
+}
