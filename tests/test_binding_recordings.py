@@ -105,6 +105,17 @@ def test_simulate_options_reach_the_simulator():
     assert ltgad.simulate(5, sensor="UTM-30LX", crop_to_box=False).point_counts.max() > 300
 
 
+def test_simulate_turns_the_walker_only_when_asked():
+    straight = ltgad.simulate(600, seed=4, max_heading_deg=0)
+    turning = ltgad.simulate(600, seed=4, max_heading_deg=0, turn_every_s=6.0, turn_first_s=2.0, turn_deg=60)
+    # The same gait, the legs drifting sideways once the walker turns (2 s = 72 scans of 28 ms).
+    np.testing.assert_array_equal(straight.gait, turning.gait)
+    np.testing.assert_array_equal(straight.centers[:70], turning.centers[:70])
+    assert np.abs(straight.centers[80:] - turning.centers[80:]).max() > 0.05
+    with pytest.raises(ltgad.SimulationError, match="turns.angle_deg"):
+        ltgad.simulate(10, turn_deg=300, turn_s=2.0)
+
+
 def test_find_recordings_lists_recording_folders(tmp_path):
     for name in ("b", "a"):
         ltgad.write_recording(tmp_path / name, ltgad.simulate(5, seed=1))
