@@ -35,6 +35,25 @@ def test_analyse_gives_the_numbers_of_ltgad_report_json(tmp_path, ltgad_bin):
     assert (w.period_source, w.notes) == ("recording", [])
     assert w.period_ms == pytest.approx(28.0, abs=0.01)
     assert w.to_dict() == cli["walks"][0]
+    assert py["accuracy"] == cli["accuracy"]
+    assert result.caveats == [a["caveat"] for a in cli["accuracy"] if a["caveat"]]
+    assert (w.patient, w.session, w.simulated) == (None, None, None)
+
+
+def test_analyse_names_the_patient_of_a_recording(tmp_path, ltgad_bin):
+    walk = tmp_path / "walk.mcap"
+    subprocess.run(
+        [ltgad_bin, "run", "--simulate", "--scans", "120", "--record", walk, "--patient", "P-017",
+         "--session", "week 3"],
+        check=True, capture_output=True,
+    )
+    [w] = ltgad.analyse(files=[walk]).walks
+    assert (w.patient, w.session, w.simulated) == ("P-017", "week 3", True)
+    [w] = ltgad.analyse(files=[walk], session="week 4").walks
+    assert (w.patient, w.session) == ("P-017", "week 4")
+    out = subprocess.run([ltgad_bin, "report", "--json", walk, "--session", "week 4"],
+                         check=True, capture_output=True, text=True)
+    assert w.to_dict() == json.loads(out.stdout)["walks"][0]
 
 
 def test_analyse_refuses_bad_arguments(tmp_path):

@@ -67,6 +67,7 @@ fn main() -> anyhow::Result<()> {
         &Inputs {
             files: Vec::new(),
             dirs: vec![tmp.clone()],
+            ..Inputs::default()
         },
         &settings,
     )?;

@@ -9,6 +9,7 @@
 //!   offline Viterbi path, with the training's class weights undone);
 //! - [`walk`], [`mcap`]: analysed walks from LTGAD and MCAP recordings (a recording cut short is
 //!   read up to the cut, a sensor clock restart starts a new segment timed from the host clock);
+//! - [`about`]: the patient, the session and whether a walk is simulated;
 //! - [`compare`]: the parameters from predicted phases against those from the annotations;
 //! - [`report`]: the report's numbers, as `ltgad report --json` prints them;
 //! - [`import`], [`export`]: LTGAD ↔ MCAP conversion, written so that nothing is lost
@@ -23,6 +24,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod about;
 pub mod compare;
 pub mod decode;
 pub mod export;

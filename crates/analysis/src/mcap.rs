@@ -7,6 +7,7 @@
 //! (and the walk says so); a sensor whose clock restarted (replugged, power-cycled) starts a new
 //! segment whose times continue from the host clock, so time only ever moves forward.
 
+use crate::about::About;
 use crate::decode::class_weights_of;
 use crate::period::FramePeriod;
 use crate::track::name_of;
@@ -27,6 +28,8 @@ pub struct Recorded {
     pub scan_period_ms: Option<f64>,
     /// Plain-language notes (a recording cut short).
     pub notes: Vec<String>,
+    /// The patient, the session, whether the scans were simulated.
+    pub about: About,
 }
 
 /// Reads the predictions of `path`, up to the cut of a truncated file.
@@ -38,7 +41,11 @@ pub fn read_predictions(path: &Path) -> Result<Recorded> {
             Ok(Entry::Metadata { name, fields }) if name == record::metadata::MODELS => {
                 out.spec = fields.get("spec").cloned();
             }
+            Ok(Entry::Metadata { name, fields }) if name == record::metadata::RUN => {
+                out.about.read_run_record(&fields);
+            }
             Ok(Entry::Metadata { name, fields }) if name == record::metadata::SENSOR => {
+                out.about.read_sensor_record(&fields);
                 let parameters = record::metadata::parse_parameters(&fields)
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", path.display()))?;
                 out.scan_period_ms
@@ -177,6 +184,7 @@ pub fn mcap_walk(path: &Path, settings: &Settings) -> Result<Walk> {
     Ok(Walk {
         name: name_of(path),
         source: path.to_path_buf(),
+        about: recorded.about.clone(),
         duration_s,
         period,
         notes,

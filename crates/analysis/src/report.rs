@@ -1,12 +1,14 @@
 //! The report's numbers: every walk analysed, as the document `ltgad report --json` prints and
 //! `ltgad.analyse` returns, so both give the same values.
 
+use crate::about::About;
 use crate::compare::Comparison;
 use crate::decode::Decoder;
 use crate::mcap::mcap_walk;
 use crate::period::FramePeriod;
 use crate::walk::{ltgad_walks, Quality, Settings, Walk};
 use anyhow::Result;
+use gait::accuracy::ParameterAccuracy;
 use gait::Config;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -18,6 +20,10 @@ pub struct Inputs {
     pub files: Vec<PathBuf>,
     /// LTGAD recording folders, or folders of recordings (each tracked in batch).
     pub dirs: Vec<PathBuf>,
+    /// The patient of every walk, in place of what the recordings say.
+    pub patient: Option<String>,
+    /// The session of every walk, in place of what the recordings say.
+    pub session: Option<String>,
 }
 
 /// Analyses every input walk: the MCAP recordings first, then the LTGAD recordings.
@@ -28,6 +34,10 @@ pub fn analyse(inputs: &Inputs, settings: &Settings) -> Result<Vec<Walk>> {
     }
     if !inputs.dirs.is_empty() {
         walks.extend(ltgad_walks(&inputs.dirs, settings)?);
+    }
+    for w in &mut walks {
+        w.about
+            .told(inputs.patient.as_deref(), inputs.session.as_deref());
     }
     Ok(walks)
 }
@@ -45,8 +55,37 @@ pub struct Document {
     pub decoder_key: String,
     /// The analysis thresholds.
     pub config: Config,
+    /// How accurate the gait parameters are on patients the models never saw (measured with
+    /// held-out patients; each parameter missing its target carries a caveat).
+    pub accuracy: Vec<Accuracy>,
     /// The walks.
     pub walks: Vec<WalkNumbers>,
+}
+
+/// One parameter's measured accuracy and, where it misses its target, the caveat.
+#[derive(Debug, Clone, Serialize)]
+pub struct Accuracy {
+    /// What was measured.
+    #[serde(flatten)]
+    pub measured: ParameterAccuracy,
+    /// Within its target on enough held-out recordings (five of six).
+    pub meets_target: bool,
+    /// What a reader must know when it does not.
+    pub caveat: Option<String>,
+}
+
+impl Accuracy {
+    /// Every parameter's, from the gait crate's measurement.
+    pub fn all() -> Vec<Accuracy> {
+        gait::accuracy::measured()
+            .into_iter()
+            .map(|measured| Accuracy {
+                meets_target: measured.meets_target(),
+                caveat: measured.caveat(),
+                measured,
+            })
+            .collect()
+    }
 }
 
 /// One walk's numbers.
@@ -56,6 +95,8 @@ pub struct WalkNumbers {
     pub name: String,
     /// Where it was read from.
     pub source: String,
+    /// The patient, the session, whether it is simulated.
+    pub recording: About,
     /// Duration, s.
     pub duration_s: f64,
     /// Time between frames, s.
@@ -89,11 +130,13 @@ impl Document {
             decoder: settings.decoder,
             decoder_key: settings.decoder.key(),
             config: settings.config,
+            accuracy: Accuracy::all(),
             walks: walks
                 .iter()
                 .map(|w| WalkNumbers {
                     name: w.name.clone(),
                     source: w.source.display().to_string(),
+                    recording: w.about.clone(),
                     duration_s: w.duration_s,
                     period_s: w.period.seconds(),
                     period: w.period,

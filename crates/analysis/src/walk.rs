@@ -3,6 +3,7 @@
 //! quality counted; and, where the recording has gait labels, the same parameters from the
 //! annotated phases over the same frames.
 
+use crate::about::About;
 use crate::compare::{compare, Comparison};
 use crate::decode::Decoder;
 use crate::period::FramePeriod;
@@ -63,6 +64,8 @@ pub struct Walk {
     pub name: String,
     /// Where it was read from.
     pub source: PathBuf,
+    /// The patient, the session, whether it is simulated.
+    pub about: About,
     /// Duration of the recording, s.
     pub duration_s: f64,
     /// The time between its frames, and where that came from.
@@ -176,6 +179,7 @@ pub fn ltgad_walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
         out.push(Walk {
             name: name_of(path),
             source: path.clone(),
+            about: About::default(),
             duration_s: rec.frames() as f64 * period.seconds(),
             period: *period,
             notes: period.note().into_iter().collect(),

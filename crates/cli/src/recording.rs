@@ -21,6 +21,14 @@ pub struct RecordArgs {
     /// Replace an existing `--record FILE.mcap` (refused otherwise).
     #[arg(long, requires = "record")]
     pub overwrite: bool,
+    /// The patient, as the clinic identifies them (kept in the recording; `ltgad report` prints
+    /// it).
+    #[arg(long, value_name = "ID", requires = "record", value_parser = crate::values::label)]
+    pub patient: Option<String>,
+    /// What the session was (e.g. "week 3, with rollator"), kept in the recording like
+    /// `--patient`.
+    #[arg(long, value_name = "TEXT", requires = "record", value_parser = crate::values::label)]
+    pub session: Option<String>,
 }
 
 /// Minutes per file when `--split-minutes` is not given.
@@ -56,13 +64,21 @@ impl RecordArgs {
     }
 
     /// Starts the recorder `--record` asks for (none without it); an existing file is refused
-    /// unless `--overwrite`.
+    /// unless `--overwrite`. `--patient` and `--session` go into the run record.
     pub fn start(
         &self,
-        run: RunInfo,
+        mut run: RunInfo,
         options: RecorderOptions,
     ) -> anyhow::Result<Option<Recorder>> {
         self.check(&[])?;
+        for (key, value) in [
+            (record::metadata::PATIENT, &self.patient),
+            (record::metadata::SESSION, &self.session),
+        ] {
+            if let Some(value) = value {
+                run.config.insert(key.to_string(), value.clone());
+            }
+        }
         let Some(destination) = self.destination() else {
             return Ok(None);
         };

@@ -65,6 +65,18 @@ pub fn probability(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// A patient identifier or session description: one line of printable text, 1-200 characters
+/// (it goes into recordings and onto the report's first line).
+pub fn label(s: &str) -> Result<String, String> {
+    let t = s.trim();
+    if t.is_empty() || t.chars().count() > 200 || t.chars().any(char::is_control) {
+        return Err(format!(
+            "{s:?}: expected one line of text, 1 to 200 characters"
+        ));
+    }
+    Ok(t.to_string())
+}
+
 /// A sensor on TCP: `HOST[:PORT]` with a port 1-65535 (10940 when omitted).
 pub fn tcp_sensor(s: &str) -> Result<String, String> {
     if s.trim().is_empty() {
@@ -144,6 +156,11 @@ mod tests {
         assert_eq!(yaw_deg("-90"), Ok(-90.0));
         assert!(probability("2").is_err() && probability("-0.1").is_err());
         assert_eq!(probability("0.2"), Ok(0.2));
+        for bad in ["", "  ", "a\nb", "tab\there"] {
+            assert!(label(bad).is_err(), "{bad:?}");
+        }
+        assert!(label(&"x".repeat(201)).is_err());
+        assert_eq!(label(" P-017 "), Ok("P-017".into()));
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! not from the feet: shins are closer together than feet in double support, so step length
 //! (and the speed made from it) is underestimated. Read them as relative measures.
 //!
+//! - [`accuracy`]: the measured accuracy of the parameters on held-out patients (ACCURACY.md).
 //! - [`config`]: thresholds (gaps, stops, plausible minima).
 //! - [`phases`]: the input [`Sample`] and the phase runs.
 //! - [`steps`]: gait events and steps.
@@ -38,6 +39,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod accuracy;
 pub mod analysis;
 pub mod config;
 mod error;

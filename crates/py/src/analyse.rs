@@ -39,6 +39,10 @@ pub struct Analysis {
     /// The walks.
     #[pyo3(get)]
     walks: Vec<Py<WalkAnalysis>>,
+    /// What a reader must know about parameters whose accuracy on patients the models never saw
+    /// misses its target (one sentence each; `to_dict()["accuracy"]` has the measurement).
+    #[pyo3(get)]
+    caveats: Vec<String>,
     json: String,
 }
 
@@ -52,6 +56,16 @@ pub struct WalkAnalysis {
     /// Where it was read from.
     #[pyo3(get)]
     source: String,
+    /// The patient (the recording's, or the `patient` given), if known.
+    #[pyo3(get)]
+    patient: Option<String>,
+    /// The session (the recording's, or the `session` given), if known.
+    #[pyo3(get)]
+    session: Option<String>,
+    /// `True` when the scans came from the built-in simulated walker (not a patient), `None`
+    /// when the recording does not say (LTGAD recordings).
+    #[pyo3(get)]
+    simulated: Option<bool>,
     /// Duration, s.
     #[pyo3(get)]
     duration_s: f64,
@@ -119,11 +133,12 @@ impl WalkAnalysis {
 /// Analyses walks as `ltgad report` does: `files` are MCAP recordings of `ltgad run --record`,
 /// `data` LTGAD recording folders (or folders of them, tracked with the models of `models`,
 /// default `$LTGAD_MODELS`, else the models shipped inside the package). `phases` is `raw`, `online` or `offline`;
-/// `period_ms` overrides the LTGAD recordings' own frame period.
+/// `period_ms` overrides the LTGAD recordings' own frame period; `patient` and `session` name
+/// every walk in place of what its recording says.
 #[pyfunction]
 #[pyo3(
-    signature = (files=Vec::new(), data=Vec::new(), models=None, ort_lib=None, phases="offline", lag=8, keep_class_weights=false, period_ms=None, threads=None),
-    text_signature = "(files=(), data=(), models=None, ort_lib=None, phases='offline', lag=8, keep_class_weights=False, period_ms=None, threads=None)"
+    signature = (files=Vec::new(), data=Vec::new(), models=None, ort_lib=None, phases="offline", lag=8, keep_class_weights=false, period_ms=None, threads=None, patient=None, session=None),
+    text_signature = "(files=(), data=(), models=None, ort_lib=None, phases='offline', lag=8, keep_class_weights=False, period_ms=None, threads=None, patient=None, session=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn analyse(
@@ -137,6 +152,8 @@ fn analyse(
     keep_class_weights: bool,
     period_ms: Option<f64>,
     threads: Option<usize>,
+    patient: Option<String>,
+    session: Option<String>,
 ) -> PyResult<Analysis> {
     if files.is_empty() && data.is_empty() {
         return Err(PyValueError::new_err(
@@ -182,7 +199,12 @@ fn analyse(
         unweight: !keep_class_weights,
         config: gait::Config::default(),
     };
-    let inputs = Inputs { files, dirs: data };
+    let inputs = Inputs {
+        files,
+        dirs: data,
+        patient,
+        session,
+    };
     let doc = py
         .detach(|| {
             let walks = analysis::analyse(&inputs, &settings)?;
@@ -201,6 +223,9 @@ fn analyse(
             WalkAnalysis {
                 name: w.name.clone(),
                 source: w.source.clone(),
+                patient: w.recording.patient.clone(),
+                session: w.recording.session.clone(),
+                simulated: w.recording.simulated,
                 duration_s: w.duration_s,
                 period_ms: w.period.ms,
                 period_source: serde_json::to_value(w.period.source)
@@ -223,6 +248,11 @@ fn analyse(
         models: doc.models.clone(),
         decoder: doc.decoder_key.clone(),
         walks,
+        caveats: doc
+            .accuracy
+            .iter()
+            .filter_map(|a| a.caveat.clone())
+            .collect(),
         json: to_json(&doc)?,
     })
 }

@@ -3,7 +3,7 @@
 //!
 //! | record | keys |
 //! |---|---|
-//! | `ltgad` | `version`, `command_line` (JSON array), `mounting` (JSON: `upside_down`, `yaw_deg`, `offset_m`), `started_utc`, `simulated` (see [`SIMULATED`]), plus the caller's configuration keys (`ltgad run`: `source`) |
+//! | `ltgad` | `version`, `command_line` (JSON array), `mounting` (JSON: `upside_down`, `yaw_deg`, `offset_m`), `started_utc`, `simulated` (see [`SIMULATED`]), `patient` and `session` when given (see [`PATIENT`], [`SESSION`]), plus the caller's configuration keys (`ltgad run`: `source`) |
 //! | `sensor` | the `PP` keys (`MODL`, `DMIN`, `DMAX`, `ARES`, `AMIN`, `AMAX`, `AFRT`, `SCAN`), the `VV` keys (`VEND`, `PROD`, `FIRM`, `PROT`, `SERI`), the `II` keys prefixed `II.` |
 //! | `models` | the caller's keys, e.g. `spec` (the model spec JSON) |
 //!
@@ -24,6 +24,14 @@ pub const MODELS: &str = "models";
 /// TCP (which may still be `ltgad sim sensor`: the driver cannot tell). Absent in recordings made
 /// before the key existed. Readers show `SIMULATED` when it is `"true"`.
 pub const SIMULATED: &str = "simulated";
+/// Key of the run record naming the patient (`ltgad run --patient ID`): an identifier chosen by
+/// the clinic, absent when none was given.
+pub const PATIENT: &str = "patient";
+/// Key of the run record describing the session (`ltgad run --session TEXT`), absent when none
+/// was given.
+pub const SESSION: &str = "session";
+/// The keys a run record passes on to the recordings made from it (`ltgad replay --record`).
+pub const CARRIED: [&str; 3] = [SIMULATED, PATIENT, SESSION];
 
 /// What a recording was made by: written as the `ltgad` metadata record of every file.
 #[derive(Debug, Clone, PartialEq)]

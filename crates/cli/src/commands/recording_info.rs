@@ -63,6 +63,10 @@ pub struct Info {
     /// Where the scans came from (`source` of the run's configuration: a sensor, the
     /// simulator, an import).
     pub source: String,
+    /// The patient (`ltgad run --patient`), empty when not given.
+    pub patient: String,
+    /// The session (`ltgad run --session`), empty when not given.
+    pub session: String,
     /// How the laser was mounted (the ltgad record's `mounting`).
     pub mounting: String,
     /// When the file was started (UTC).
@@ -145,6 +149,8 @@ pub fn inspect(file: &Path) -> anyhow::Result<Info> {
                         info.command_line = line.join(" ");
                         info.mounting = get("mounting");
                         info.source = get("source");
+                        info.patient = get(metadata::PATIENT);
+                        info.session = get(metadata::SESSION);
                     }
                     metadata::SENSOR => info.sensor = format!("{} ({})", get("MODL"), get("SERI")),
                     metadata::MODELS => info.models = spec_summary(&get("spec")),
@@ -227,6 +233,8 @@ fn print_text(i: &Info) {
         i.gait_parameters
     );
     println!("  source      {}", or_none(&i.source));
+    println!("  patient     {}", or_none(&i.patient));
+    println!("  session     {}", or_none(&i.session));
     println!(
         "  sensor      {}{}",
         or_none(&i.sensor),

@@ -84,14 +84,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut reader = Reader::open(&args.file)?;
     // The run record comes first: it says how the laser was mounted.
     let mut entries = Vec::new();
-    let mounting = loop {
+    let (mounting, carried) = loop {
         match reader.next() {
             Some(Ok(Entry::Metadata { name, fields })) if name == metadata::RUN => {
                 let text = fields.get("mounting").map_or("", String::as_str);
                 let mounting = metadata::parse_mounting(text).map_err(|e| {
                     anyhow::anyhow!("{}: the ltgad record's mounting: {e}", args.file.display())
                 })?;
-                break mounting;
+                // Simulated stays simulated, and the patient stays named.
+                let carried: Vec<(&str, String)> = metadata::CARRIED
+                    .iter()
+                    .filter_map(|&k| Some((k, fields.get(k)?.clone())))
+                    .collect();
+                break (mounting, carried);
             }
             Some(Ok(other)) => entries.push(other),
             Some(Err(e)) => return Err(e.into()),
@@ -109,7 +114,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
     )?;
     let source = format!("replay of {}", args.file.display());
-    let run = recording::run_info(mounting, &[("source", source)]);
+    let mut config = vec![("source", source)];
+    config.extend(carried);
+    let run = recording::run_info(mounting, &config);
     let options = RecorderOptions {
         block_when_full: true,
         ..RecorderOptions::default()

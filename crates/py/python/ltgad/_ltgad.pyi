@@ -181,6 +181,9 @@ def simulate(
 class WalkAnalysis:
     name: str
     source: str
+    patient: str | None
+    session: str | None
+    simulated: bool | None
     duration_s: float
     period_ms: float
     period_source: str
@@ -198,6 +201,7 @@ class Analysis:
     models: str
     decoder: str
     walks: list[WalkAnalysis]
+    caveats: list[str]
     def to_dict(self) -> dict[str, object]: ...
 
 def analyse(
@@ -210,6 +214,8 @@ def analyse(
     keep_class_weights: bool = False,
     period_ms: float | None = None,
     threads: int | None = None,
+    patient: str | None = None,
+    session: str | None = None,
 ) -> Analysis:
     """The numbers of `ltgad report --json` for MCAP recordings (`files`) and LTGAD recordings
     (`data`), typed; `to_dict()` gives the whole document."""

@@ -2,6 +2,8 @@
 
 use super::svg::{self, Series, LEFT, PHASE_COLOURS, RIGHT};
 use super::tables;
+use analysis::about::About;
+use analysis::report::Accuracy;
 use analysis::walk::{Settings, Tracked, Walk};
 use std::fmt::Write as _;
 
@@ -22,6 +24,8 @@ const STYLE: &str = "body{font-family:sans-serif;margin:24px;color:#222;max-widt
 table{border-collapse:collapse;margin:8px 0 16px}td,th{border:1px solid #ccc;padding:3px 8px;\
 text-align:right;font-size:13px}th{background:#f2f2f2}td:first-child,th:first-child{text-align:left}\
 .out{color:#b00;font-weight:bold}.in{color:#070}.note{font-size:12px;color:#555}\
+.sim{background:#b00;color:#fff;font-weight:bold;padding:8px 12px;font-size:16px}\
+.about td{border:none;padding:1px 12px 1px 0;font-size:14px}\
 .warn{background:#fff3cd;padding:6px 10px;border-left:4px solid #e0a800;margin:6px 0}\
 section{border-top:2px solid #444;margin-top:28px}.legend span{display:inline-block;\
 width:12px;height:12px;margin:0 4px 0 12px;vertical-align:middle}";
@@ -29,14 +33,21 @@ width:12px;height:12px;margin:0 4px 0 12px;vertical-align:middle}";
 /// The report page of `walks`.
 pub fn page(walks: &[Walk], settings: &Settings) -> String {
     let mut h = String::new();
+    let simulated = walks.iter().any(|w| w.about.simulated == Some(true));
+    let label = if simulated { "SIMULATED " } else { "" };
     let _ = write!(
         h,
-        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>Gait report: {}</title><style>{STYLE}</style></head><body>",
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{label}Gait report: {}</title><style>{STYLE}</style></head><body>",
         esc(&walks.iter().map(|w| w.name.as_str()).collect::<Vec<_>>().join(", "))
     );
+    let _ = write!(h, "<h1>{label}Gait report</h1>");
+    if simulated {
+        h.push_str("<p class=\"sim\">SIMULATED: walks marked below come from the built-in simulated walker, not from a patient.</p>");
+    }
+    let accuracy = Accuracy::all();
     let _ = write!(
         h,
-        "<h1>Gait report</h1><p class=\"note\">ltgad {} · models {} · phases: {}</p>",
+        "<p class=\"note\">ltgad {} · models {} · phases: {}</p>",
         env!("CARGO_PKG_VERSION"),
         esc(&settings.models.display().to_string()),
         tables::decoder_name(&settings.decoder),
@@ -47,7 +58,7 @@ pub fn page(walks: &[Walk], settings: &Settings) -> String {
         h.push_str(&stride_overlay(walks));
     }
     for w in walks {
-        walk_section(&mut h, w, settings);
+        walk_section(&mut h, w, settings, &accuracy);
     }
     h.push_str(tables::REFERENCES);
     h.push_str("</body></html>\n");
@@ -65,11 +76,31 @@ fn period_source(source: analysis::period::PeriodSource) -> &'static str {
     }
 }
 
-fn walk_section(h: &mut String, w: &Walk, settings: &Settings) {
+/// Who and what the walk is: patient, session, when, from where.
+fn about(h: &mut String, a: &About) {
+    if a.simulated == Some(true) {
+        h.push_str("<p class=\"sim\">SIMULATED: the built-in simulated walker, not a patient.</p>");
+    }
+    let none = "(not given)".to_string();
+    h.push_str("<table class=\"about\">");
+    for (key, value) in [
+        ("Patient", a.patient.as_ref().unwrap_or(&none)),
+        ("Session", a.session.as_ref().unwrap_or(&none)),
+        ("Recorded (UTC)", a.started_utc.as_ref().unwrap_or(&none)),
+        ("Source", a.source.as_ref().unwrap_or(&none)),
+        ("Sensor", a.sensor.as_ref().unwrap_or(&none)),
+    ] {
+        let _ = write!(h, "<tr><td><b>{key}</b></td><td>{}</td></tr>", esc(value));
+    }
+    h.push_str("</table>");
+}
+
+fn walk_section(h: &mut String, w: &Walk, settings: &Settings, accuracy: &[Accuracy]) {
+    let _ = write!(h, "<section><h2>{}</h2>", esc(&w.name));
+    about(h, &w.about);
     let _ = write!(
         h,
-        "<section><h2>{}</h2><p class=\"note\">{} · {:.1} s recorded · {} ms per frame ({})</p>",
-        esc(&w.name),
+        "<p class=\"note\">{} · {:.1} s recorded · {:.2} ms per frame ({})</p>",
         esc(&w.source.display().to_string()),
         w.duration_s,
         w.period.ms,
@@ -79,7 +110,7 @@ fn walk_section(h: &mut String, w: &Walk, settings: &Settings) {
         let _ = write!(h, "<p class=\"warn\">{}</p>", esc(note));
     }
     h.push_str("<h3>Summary</h3>");
-    h.push_str(&tables::summary(&w.analysis.summary));
+    h.push_str(&tables::summary(&w.analysis.summary, accuracy));
     h.push_str("<h3>Data quality</h3>");
     h.push_str(&tables::quality(w));
     if let Some(c) = &w.vs_annotations {

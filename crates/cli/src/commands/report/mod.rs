@@ -74,6 +74,12 @@ pub struct Args {
     /// Tracking threads (default: every core).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..4096))]
     pub threads: Option<u64>,
+    /// The patient, printed at the top of the report (default: each recording's `--patient`).
+    #[arg(long, value_name = "ID", value_parser = crate::values::label)]
+    pub patient: Option<String>,
+    /// The session, printed at the top of the report (default: each recording's `--session`).
+    #[arg(long, value_name = "TEXT", value_parser = crate::values::label)]
+    pub session: Option<String>,
 }
 
 /// `--period-ms`: a positive finite number of milliseconds.
@@ -125,6 +131,8 @@ pub fn run(args: Args) -> Result<()> {
     let inputs = Inputs {
         files: args.files,
         dirs: args.data,
+        patient: args.patient,
+        session: args.session,
     };
     let walks = analysis::analyse(&inputs, &settings)?;
     for w in &walks {

@@ -2,6 +2,7 @@
 
 use super::html::esc;
 use analysis::compare::Comparison;
+use analysis::report::Accuracy;
 use analysis::{Decoder, Phases, Walk};
 use gait::{Stat, Stride, Summary};
 use std::fmt::Write as _;
@@ -14,16 +15,22 @@ pub const DOUBLE_SUPPORT_RANGE: (f64, f64) = (25.0, 30.0);
 /// Stride time, s.
 pub const STRIDE_TIME_RANGE: (f64, f64) = (1.0, 1.2);
 
-/// Where the ranges come from, and how far to trust the shin-based numbers.
+/// Where the ranges and the method come from, printed in full (a reader needs no other
+/// document), and how far to trust the shin-based numbers.
 pub const REFERENCES: &str = "<section><h2>Notes and references</h2><ul>\
-<li>Typical ranges for older adults (cadence about 100–120 steps/min, double support 25–30 % of \
-the gait cycle with rollator users often at 35–45 %, stride time 1.0–1.2 s) are those of the \
-ltgad method notes, section “Gait parameters” (docs/method.md of the project's shared \
-documentation), which condense them for this project; they are orientation values, not norms \
-for an individual patient.</li>\
-<li>Definitions (same notes): a stride runs from one entry into left double support (LDS) to \
-the next; a step from an entry into one double support to the next; cadence = 60 / mean step \
-time; symmetry index SI = 2·|L − R| / (L + R) · 100 %.</li>\
+<li>Method: D. P. Efstathiou, <i>Deep Neural Network for Human Gait Tracking and Analysis using a \
+2D LiDAR on a Robotic Rollator</i>, diploma thesis, School of Electrical and Computer Engineering, \
+National Technical University of Athens, 22 September 2021 (LTGADnet: a convolutional network on an \
+occupancy grid of the laser points, a tracking LSTM and a gait-phase LSTM). This system re-trains and \
+re-evaluates that method; the accuracy figures in this report are its own measurements, not the \
+thesis's.</li>\
+<li>Typical ranges (cadence about 100–120 steps/min, double support 25–30 % of the gait cycle with \
+rollator users often at 35–45 %, stride time 1.0–1.2 s) are orientation values for older adults \
+compiled for this system; they are not norms for an individual patient: compare a patient with \
+their own earlier walks.</li>\
+<li>Definitions: a stride runs from one entry into left double support (LDS) to the next; a step \
+from an entry into one double support to the next; cadence = 60 / mean step time; symmetry index \
+SI = 2·|L − R| / (L + R) · 100 %.</li>\
 <li>The laser sees the shins at about 40 cm height, not the feet. Step length (the shins' \
 separation along the walking direction during double support), step width and the speed \
 derived from them are biased low against foot-based measures: compare them between walks of \
@@ -39,8 +46,24 @@ left out, with its steps; consecutive turning strides the same way are one turn.
 column is positive to the left. This assumes a walker that turns about an axis near the laser \
 and does not slide sideways.</li>\
 <li>Gait phases come from a neural network over the tracked legs and are then decoded along \
-the phase chain; their accuracy against annotations on held-out patients is in the project's \
-model card.</li></ul></section>";
+the phase chain. Accuracy on new patients (the column of the summary): each patient's \
+recordings were analysed by models trained without that patient, and the parameters from the \
+network's phases compared with those from phases annotated by hand; a parameter is marked as \
+meeting its target when it was within it on at least five of six such recordings.</li></ul></section>";
+
+/// The summary's accuracy cell for a parameter (`None`: not measured).
+fn accuracy_cell(accuracy: &[Accuracy], parameter: &str) -> String {
+    match accuracy.iter().find(|a| a.measured.parameter == parameter) {
+        Some(a) => format!(
+            "<td class=\"{}\">within {} on {} of {}</td>",
+            if a.meets_target { "in" } else { "out" },
+            esc(&a.measured.target),
+            a.measured.met,
+            a.measured.of
+        ),
+        None => "<td>–</td>".into(),
+    }
+}
 
 /// The decoder as the report names it.
 pub fn decoder_name(d: &Decoder) -> String {
@@ -89,10 +112,11 @@ fn typical(value: Option<f64>, range: Option<(f64, f64)>, text: &str) -> String 
 }
 
 /// The summary table: value, left, right, symmetry, variability, typical range.
-pub fn summary(s: &Summary) -> String {
+pub fn summary(s: &Summary, accuracy: &[Accuracy]) -> String {
     let cv = |x: &Option<Stat>| num(x.and_then(|x| x.cv_pct), 1);
     let sym = &s.symmetry;
-    let rows: Vec<[String; 7]> = vec![
+    let acc = |parameter: &str| accuracy_cell(accuracy, parameter);
+    let rows: Vec<[String; 8]> = vec![
         [
             "Cadence (steps/min)".into(),
             num(s.cadence_steps_per_min, 1),
@@ -101,6 +125,7 @@ pub fn summary(s: &Summary) -> String {
             "".into(),
             cv(&s.step_time_s),
             typical(s.cadence_steps_per_min, Some(CADENCE_RANGE), "100–120"),
+            acc("cadence"),
         ],
         [
             "Stride time (s)".into(),
@@ -110,6 +135,7 @@ pub fn summary(s: &Summary) -> String {
             "".into(),
             cv(&s.stride_time_s),
             typical(mean(&s.stride_time_s), Some(STRIDE_TIME_RANGE), "1.0–1.2"),
+            acc("stride time"),
         ],
         [
             "Step time (s)".into(),
@@ -118,6 +144,7 @@ pub fn summary(s: &Summary) -> String {
             mean_sd(&s.step_time_right_s, 3),
             num(sym.step_time_pct, 1),
             cv(&s.step_time_s),
+            "<td>–</td>".into(),
             "<td>–</td>".into(),
         ],
         [
@@ -132,6 +159,7 @@ pub fn summary(s: &Summary) -> String {
                 Some(DOUBLE_SUPPORT_RANGE),
                 "25–30 (rollator 35–45)",
             ),
+            acc("double support"),
         ],
         [
             "Stance (% of stride)".into(),
@@ -140,6 +168,7 @@ pub fn summary(s: &Summary) -> String {
             mean_sd(&s.stance_right_pct, 1),
             num(sym.stance_pct, 1),
             "".into(),
+            "<td>–</td>".into(),
             "<td>–</td>".into(),
         ],
         [
@@ -150,6 +179,7 @@ pub fn summary(s: &Summary) -> String {
             num(sym.swing_pct, 1),
             "".into(),
             "<td>–</td>".into(),
+            "<td>–</td>".into(),
         ],
         [
             "Step length, shins (m) *".into(),
@@ -158,6 +188,7 @@ pub fn summary(s: &Summary) -> String {
             mean_sd(&s.step_length_right_m, 3),
             num(sym.step_length_pct, 1),
             cv(&s.step_length_m),
+            "<td>–</td>".into(),
             "<td>–</td>".into(),
         ],
         [
@@ -168,6 +199,7 @@ pub fn summary(s: &Summary) -> String {
             "".into(),
             cv(&s.step_width_m),
             "<td>–</td>".into(),
+            "<td>–</td>".into(),
         ],
         [
             "Walking speed (m/s) *".into(),
@@ -177,14 +209,15 @@ pub fn summary(s: &Summary) -> String {
             "".into(),
             cv(&s.speed_m_per_s),
             "<td>–</td>".into(),
+            "<td>–</td>".into(),
         ],
     ];
-    let mut h = String::from("<table><tr><th>parameter</th><th>value (mean ± sd)</th><th>left</th><th>right</th><th>symmetry index (%)</th><th>CV (%)</th><th>typical, older adults</th></tr>");
+    let mut h = String::from("<table><tr><th>parameter</th><th>value (mean ± sd)</th><th>left</th><th>right</th><th>symmetry index (%)</th><th>CV (%)</th><th>typical, older adults</th><th>accuracy on new patients</th></tr>");
     for r in rows {
         let _ = write!(
             h,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{}</tr>",
-            r[0], r[1], r[2], r[3], r[4], r[5], r[6]
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{}{}</tr>",
+            r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
         );
     }
     let _ = write!(
@@ -192,6 +225,9 @@ pub fn summary(s: &Summary) -> String {
         "</table><p class=\"note\">{} strides in {} walking bouts ({:.1} s of walking), {} left out ({} in {} turns); {} steps, {} left out. * from the shins at about 40 cm height: biased low, see the notes.</p>",
         s.strides, s.bouts, s.walking_time_s, s.strides_excluded, s.turning_strides, s.turns, s.steps, s.steps_excluded
     );
+    for caveat in accuracy.iter().filter_map(|a| a.caveat.as_deref()) {
+        let _ = write!(h, "<p class=\"warn\">{}.</p>", esc(caveat));
+    }
     h
 }
 
