@@ -58,6 +58,7 @@ fn a_good_installation_passes_every_check() {
         "onnx runtime",
         "models",
         "sensor",
+        "scene",
         "recording directory",
         "live-view port",
         "clock",
@@ -92,6 +93,43 @@ fn a_good_installation_passes_every_check() {
         "{text}"
     );
     assert!(text.contains("0 failed"), "{text}");
+}
+
+/// The detail of check `name`.
+fn detail<'a>(doc: &'a serde_json::Value, name: &str) -> &'a str {
+    doc["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no {name} check: {doc}"))["detail"]
+        .as_str()
+        .unwrap()
+}
+
+#[test]
+fn the_scene_check_warns_when_the_laser_sees_no_shins_in_front() {
+    let ok = ["--foxglove", "127.0.0.1:0"];
+    // A user walking behind the walker, but the laser configured as turned around.
+    let (doc, code) = doctor(&[ok[0], ok[1], "--simulate", "--yaw-deg", "180"]);
+    assert_eq!(code, Some(0), "a warning is not a failure: {doc}");
+    assert_eq!(outcome(&doc, "scene"), "warn", "{doc}");
+    assert!(detail(&doc, "scene").contains("faces away"), "{doc}");
+    // The room scene: nobody behind the walker.
+    let sim = common::Sim::start(&["--tcp", "127.0.0.1:0", "--scene", "room"]);
+    let (doc, code) = doctor(&[ok[0], ok[1], "--tcp", sim.addr()]);
+    assert_eq!(code, Some(0), "{doc}");
+    assert_eq!(outcome(&doc, "sensor"), "pass", "{doc}");
+    assert_eq!(outcome(&doc, "scene"), "warn", "{doc}");
+    let scene = detail(&doc, "scene");
+    assert!(
+        scene.contains("nobody in view") || scene.contains("not two shins"),
+        "{scene}"
+    );
+    // The same room with the walker's user: a pass.
+    let sim = common::Sim::start(&["--tcp", "127.0.0.1:0", "--scene", "walker"]);
+    let (doc, _) = doctor(&[ok[0], ok[1], "--tcp", sim.addr()]);
+    assert_eq!(outcome(&doc, "scene"), "pass", "{doc}");
 }
 
 #[test]

@@ -1,78 +1,13 @@
 //! `ltgad sim sensor` and `ltgad sensor info|scan`, run as the built binary.
 
 use serde_json::Value;
-use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
-use std::process::{Child, ChildStdout, Command, Output, Stdio};
+use std::process::{Command, Output};
 
 const LTGAD: &str = env!("CARGO_BIN_EXE_ltgad");
 
-/// A `ltgad sim sensor` child process, interrupted (SIGINT) and reaped on drop.
-struct Sim {
-    child: Child,
-    /// The endpoint it printed: `tcp://127.0.0.1:PORT` or the pseudo-terminal device.
-    endpoint: String,
-    _stdout: BufReader<ChildStdout>,
-}
-
-impl Sim {
-    fn start(args: &[&str]) -> Sim {
-        let mut child = Command::new(LTGAD)
-            .args(["sim", "sensor"])
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut stdout = BufReader::new(child.stdout.take().unwrap());
-        let mut line = String::new();
-        stdout.read_line(&mut line).unwrap();
-        assert!(line.starts_with("simulated "), "first line {line:?}");
-        let endpoint = line
-            .split_whitespace()
-            .nth(4)
-            .unwrap_or_default()
-            .to_string();
-        Sim {
-            child,
-            endpoint,
-            _stdout: stdout,
-        }
-    }
-
-    /// `HOST:PORT` of a TCP simulator.
-    fn addr(&self) -> &str {
-        self.endpoint.strip_prefix("tcp://").unwrap()
-    }
-
-    /// Interrupts the simulator and returns its exit code and standard error.
-    fn interrupt(mut self) -> (Option<i32>, String) {
-        let pid = self.child.id().to_string();
-        assert!(Command::new("kill")
-            .args(["-INT", &pid])
-            .status()
-            .unwrap()
-            .success());
-        let status = self.child.wait().unwrap();
-        let mut err = String::new();
-        self.child
-            .stderr
-            .take()
-            .unwrap()
-            .read_to_string(&mut err)
-            .unwrap();
-        (status.code(), err)
-    }
-}
-
-impl Drop for Sim {
-    fn drop(&mut self) {
-        if let Ok(None) = self.child.try_wait() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
-}
+mod common;
+use common::Sim;
 
 fn ltgad(args: &[&str]) -> Output {
     Command::new(LTGAD).args(args).output().unwrap()

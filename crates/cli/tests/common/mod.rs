@@ -2,7 +2,8 @@
 //! that must succeed.
 #![allow(dead_code)]
 
-use std::process::{Command, Output};
+use std::io::{BufRead, BufReader, Read};
+use std::process::{Child, ChildStdout, Command, Output, Stdio};
 
 /// The `ltgad` binary under test.
 pub fn ltgad() -> Command {
@@ -27,4 +28,71 @@ pub fn failed(out: &Output, code: i32) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(code), "{stderr}");
     stderr
+}
+
+/// A `ltgad sim sensor` child process, interrupted (SIGINT) and reaped on drop.
+pub struct Sim {
+    child: Child,
+    /// The endpoint it printed: `tcp://127.0.0.1:PORT` or the pseudo-terminal device.
+    pub endpoint: String,
+    _stdout: BufReader<ChildStdout>,
+}
+
+impl Sim {
+    pub fn start(args: &[&str]) -> Sim {
+        let mut child = ltgad()
+            .args(["sim", "sensor"])
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdout = BufReader::new(child.stdout.take().unwrap());
+        let mut line = String::new();
+        stdout.read_line(&mut line).unwrap();
+        assert!(line.starts_with("simulated "), "first line {line:?}");
+        let endpoint = line
+            .split_whitespace()
+            .nth(4)
+            .unwrap_or_default()
+            .to_string();
+        Sim {
+            child,
+            endpoint,
+            _stdout: stdout,
+        }
+    }
+
+    /// `HOST:PORT` of a TCP simulator.
+    pub fn addr(&self) -> &str {
+        self.endpoint.strip_prefix("tcp://").unwrap()
+    }
+
+    /// Interrupts the simulator and returns its exit code and standard error.
+    pub fn interrupt(mut self) -> (Option<i32>, String) {
+        let pid = self.child.id().to_string();
+        assert!(Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success());
+        let status = self.child.wait().unwrap();
+        let mut err = String::new();
+        self.child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        (status.code(), err)
+    }
+}
+
+impl Drop for Sim {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
 }

@@ -2,6 +2,8 @@
 //! (pass, warn or fail, and the fix). Exit 0 only when nothing fails; `--json` for scripts;
 //! `--simulate` runs the sensor checks against the built-in simulated sensor.
 
+mod scene;
+
 use crate::config::Config;
 use crate::models_args::ModelArgs;
 use crate::{reach, values};
@@ -26,6 +28,12 @@ pub struct Args {
     /// Check against the built-in simulated sensor instead.
     #[arg(long, group = "transport")]
     pub simulate: bool,
+    /// The laser is mounted upside down (default: the config file's `mounting.upside_down`).
+    #[arg(long)]
+    pub upside_down: bool,
+    /// Yaw of the laser, degrees (default: the config file's `mounting.yaw_deg`, else 0).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true, value_parser = values::yaw_deg)]
+    pub yaw_deg: Option<f64>,
     #[command(flatten)]
     pub models: ModelArgs,
     /// Recording directory to check (default: the config file's).
@@ -79,8 +87,15 @@ fn bytes_per_scan(beams: usize) -> f64 {
     500.0 + 1.5 * beams as f64
 }
 
+/// What the sensor check took: a second of scans and the sensor's geometry.
+struct Taken {
+    geometry: geom::ScanGeometry,
+    scans: Vec<scip::Scan>,
+    mb_per_min: f64,
+}
+
 /// The sensor: model, serial number, scan rate over a second, checksum errors.
-fn sensor_check(endpoint: &Endpoint) -> (Check, Option<f64>) {
+fn sensor_check(endpoint: &Endpoint) -> (Check, Option<Taken>) {
     let started = Instant::now();
     let options = ConnectOptions {
         endpoint: endpoint.name(),
@@ -112,13 +127,18 @@ fn sensor_check(endpoint: &Endpoint) -> (Check, Option<f64>) {
     );
     let beams = (device.parameters().amax - device.parameters().amin + 1) as usize;
     let spec = StreamSpec::full(device.parameters(), scip::ScanEncoding::Range);
+    let geometry = geom::ScanGeometry::from(device.parameters());
+    let mut taken = Vec::new();
     let mut scans = 0u32;
     let mut bad = 0u32;
     if device.start_stream(StreamSpec { count: 0, ..spec }).is_ok() {
         let t0 = Instant::now();
         while t0.elapsed() < Duration::from_secs(1) {
             match device.next_scan() {
-                Ok(_) => scans += 1,
+                Ok(scan) => {
+                    scans += 1;
+                    taken.push(scan.clone());
+                }
                 Err(e) if e.link_is_alive() => bad += 1,
                 Err(_) => break,
             }
@@ -143,7 +163,12 @@ fn sensor_check(endpoint: &Endpoint) -> (Check, Option<f64>) {
         Outcome::Fail => "the sensor answers but sends no scan: power-cycle it",
     };
     let mb_per_min = rate * 60.0 * bytes_per_scan(beams) / 1e6;
-    (check("sensor", outcome, detail, fix), Some(mb_per_min))
+    let taken = Taken {
+        geometry,
+        scans: taken,
+        mb_per_min,
+    };
+    (check("sensor", outcome, detail, fix), Some(taken))
 }
 
 /// Permission to open a serial device, and the group to join when there is none.
@@ -303,20 +328,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "reinstall the package (it bundles ONNX Runtime), or fix models.ort_lib",
         )),
     }
-    match models.load() {
-        Ok(m) => checks.push(check(
-            "models",
-            Outcome::Pass,
-            format!("{} valid against its spec", m.spec.path.display()),
-            "",
-        )),
-        Err(e) => checks.push(check(
-            "models",
-            Outcome::Fail,
-            format!("{e:#}"),
-            "reinstall the package, or point models.dir at a folder with model-spec.json",
-        )),
-    }
+    let loaded = match models.load() {
+        Ok(m) => {
+            checks.push(check(
+                "models",
+                Outcome::Pass,
+                format!("{} valid against its spec", m.spec.path.display()),
+                "",
+            ));
+            Some(m)
+        }
+        Err(e) => {
+            checks.push(check(
+                "models",
+                Outcome::Fail,
+                format!("{e:#}"),
+                "reinstall the package, or point models.dir at a folder with model-spec.json",
+            ));
+            None
+        }
+    };
+    let mounting = geom::Mounting {
+        upside_down: args.upside_down || config.flag("mounting.upside_down").unwrap_or(false),
+        yaw: args
+            .yaw_deg
+            .or(config.number("mounting.yaw_deg"))
+            .unwrap_or(0.0)
+            .to_radians(),
+        offset: [0.0, 0.0],
+    };
     let simulator;
     let endpoint = if args.simulate {
         let (endpoint, thread) =
@@ -342,9 +382,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if let Endpoint::Serial { path, .. } = e {
                 checks.push(permission_check(path));
             }
-            let (c, rate) = sensor_check(e);
+            let (c, taken) = sensor_check(e);
             checks.push(c);
-            mb_per_min = rate;
+            if let Some(taken) = taken {
+                mb_per_min = Some(taken.mb_per_min);
+                match (loaded, taken.scans.is_empty()) {
+                    (Some(models), false) => checks.push(
+                        scene::scene_check(models, mounting, &taken.geometry, &taken.scans)
+                            .unwrap_or_else(|e| {
+                                check("scene", Outcome::Warn, format!("{e:#}"), "")
+                            }),
+                    ),
+                    _ => checks.push(check(
+                        "scene",
+                        Outcome::Warn,
+                        "not checked: no models or no scans".into(),
+                        "fix the checks above",
+                    )),
+                }
+            }
         }
         None => checks.push(check("sensor", Outcome::Fail, "no sensor named".into(), "set sensor.serial (e.g. /dev/hokuyo) in the config file, or pass --serial / --tcp / --simulate")),
     }
