@@ -33,9 +33,35 @@ pub struct Decoded {
     pub error: Errors,
 }
 
+/// What the predicted phases are compared with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reference {
+    /// The recording's hand-made annotations (LTGAD `gait_states.csv`).
+    Annotations,
+    /// The built-in simulator's exact truth (an MCAP recording's `/truth`).
+    SimulatorTruth,
+}
+
+/// What a walk is compared with, frame by frame: the phase code (0: no label) and the leg
+/// centres (`[0; 4]`: none) of each frame, indexed by [`Tracked::frame`].
+#[derive(Debug, Clone, Copy)]
+pub struct Labels<'a> {
+    /// Where they come from.
+    pub reference: Reference,
+    /// Phase codes, 0 where unlabelled.
+    pub codes: &'a [u8],
+    /// Leg centres `[x_right, y_right, x_left, y_left]`.
+    pub centres: &'a [[f32; 4]],
+    /// The walk's name (for errors).
+    pub name: &'a str,
+}
+
 /// A walk against its annotations.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
+    /// What the walk was compared with.
+    pub reference: Reference,
     /// Frames compared (tracked and labelled).
     pub frames: usize,
     /// The parameters from the annotated phases (and annotated leg centres).
@@ -62,11 +88,29 @@ pub fn compare(
     settings: &Settings,
     base: Decoder,
 ) -> Result<Comparison> {
-    let labels = rec.usable_gait_codes();
+    let codes = rec.usable_gait_codes();
+    let labels = Labels {
+        reference: Reference::Annotations,
+        codes: &codes,
+        centres: rec.centers(),
+        name: &rec.name,
+    };
+    compare_with(labels, frames, probabilities, settings, base)
+}
+
+/// [`compare`] against any per-frame labels.
+pub fn compare_with(
+    given: Labels<'_>,
+    frames: &[Tracked],
+    probabilities: &[Vec<[f32; 4]>],
+    settings: &Settings,
+    base: Decoder,
+) -> Result<Comparison> {
+    let labels = given.codes;
     let annotated: Vec<Sample> = frames
         .iter()
         .map(|f| {
-            let c = rec.centers()[f.frame].map(f64::from);
+            let c = given.centres[f.frame].map(f64::from);
             let legs = if c == [0.0; 4] { [f64::NAN; 4] } else { c };
             Sample {
                 legs,
@@ -75,7 +119,7 @@ pub fn compare(
         })
         .collect();
     let analysis = gait::analyse(&annotated, &settings.config)
-        .with_context(|| format!("analysing the annotations of {}", rec.name))?;
+        .with_context(|| format!("analysing the labels of {}", given.name))?;
     let truth = analysis.summary;
     let mut decoders = BTreeMap::new();
     let mut weightings = vec![None];
@@ -85,8 +129,8 @@ pub fn compare(
     for weights in weightings {
         for phases in Phases::ALL {
             let decoder = base.with(phases, weights);
-            let result = decoded(&labels, frames, probabilities, settings, decoder, &truth)
-                .with_context(|| format!("analysing {}", rec.name))?;
+            let result = decoded(labels, frames, probabilities, settings, decoder, &truth)
+                .with_context(|| format!("analysing {}", given.name))?;
             decoders.insert(decoder.key(), result);
         }
     }
@@ -96,11 +140,12 @@ pub fn compare(
             lag_frames: *lag,
             ..base.with(Phases::Online, base.class_weights)
         };
-        let result = decoded(&labels, frames, probabilities, settings, decoder, &truth)
-            .with_context(|| format!("analysing {}", rec.name))?;
+        let result = decoded(labels, frames, probabilities, settings, decoder, &truth)
+            .with_context(|| format!("analysing {}", given.name))?;
         decoders.insert(format!("online@{lag}"), result);
     }
     Ok(Comparison {
+        reference: given.reference,
         frames: frames.iter().filter(|f| labels[f.frame] > 0).count(),
         annotated: truth,
         annotated_strides: analysis.strides,

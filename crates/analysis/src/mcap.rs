@@ -8,6 +8,7 @@
 //! segment whose times continue from the host clock, so time only ever moves forward.
 
 use crate::about::About;
+use crate::compare::{compare_with, Labels, Reference};
 use crate::decode::class_weights_of;
 use crate::period::FramePeriod;
 use crate::track::name_of;
@@ -30,6 +31,8 @@ pub struct Recorded {
     pub notes: Vec<String>,
     /// The patient, the session, whether the scans were simulated.
     pub about: About,
+    /// The built-in simulator's truth (`/truth`), in file order.
+    pub truth: Vec<record::Truth>,
 }
 
 /// Reads the predictions of `path`, up to the cut of a truncated file.
@@ -38,6 +41,7 @@ pub fn read_predictions(path: &Path) -> Result<Recorded> {
     for entry in Reader::open(path)? {
         match entry {
             Ok(Entry::Prediction(p)) => out.predictions.push(p),
+            Ok(Entry::Truth(t)) => out.truth.push(*t),
             Ok(Entry::Metadata { name, fields }) if name == record::metadata::MODELS => {
                 out.spec = fields.get("spec").cloned();
             }
@@ -178,6 +182,27 @@ pub fn mcap_walk(path: &Path, settings: &Settings) -> Result<Walk> {
     }
     let analysis = gait::analyse(&samples(&frames), &settings.config)
         .with_context(|| format!("analysing {}", path.display()))?;
+    let vs_annotations = if recorded.truth.is_empty() {
+        None
+    } else {
+        let (codes, centres) = truth_labels(predictions, &recorded.truth);
+        let labels = Labels {
+            reference: Reference::SimulatorTruth,
+            codes: &codes,
+            centres: &centres,
+            name: &path.display().to_string(),
+        };
+        // Compared with and without the recording models' class weights undone.
+        let mut with_weights = settings.clone();
+        with_weights.class_weights = class_weights;
+        Some(compare_with(
+            labels,
+            &frames,
+            &probabilities,
+            &with_weights,
+            decoder,
+        )?)
+    };
     let duration_s = frames.last().map_or(0.0, |f| f.time_s) + period.seconds();
     let gaps = probabilities.len() - 1;
     let quality = quality_of(&frames, frames.len(), gaps, untracked_s(&frames, period));
@@ -187,12 +212,27 @@ pub fn mcap_walk(path: &Path, settings: &Settings) -> Result<Walk> {
         about: recorded.about.clone(),
         duration_s,
         period,
+        decoder,
         notes,
         frames,
         analysis,
         quality,
-        vs_annotations: None,
+        vs_annotations,
     })
+}
+
+/// The simulator's truth of each prediction (matched by sensor time): its phase code (0 where
+/// there is none) and the true centres.
+fn truth_labels(predictions: &[Prediction], truth: &[record::Truth]) -> (Vec<u8>, Vec<[f32; 4]>) {
+    let by_time: std::collections::HashMap<u64, &record::Truth> =
+        truth.iter().map(|t| (t.timestamp_ms, t)).collect();
+    predictions
+        .iter()
+        .map(|p| match by_time.get(&p.timestamp_ms) {
+            Some(t) => (t.code, t.centres().map(|v| v as f32)),
+            None => (0, [0.0; 4]),
+        })
+        .unzip()
 }
 
 /// Time between segments (from the end of one to the start of the next, less one scan), s.

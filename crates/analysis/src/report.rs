@@ -103,6 +103,8 @@ pub struct WalkNumbers {
     pub period_s: f64,
     /// The frame period and where it came from.
     pub period: FramePeriod,
+    /// The name of the decoder its phases came from (its key in `vs_annotations.decoders`).
+    pub decoder_key: String,
     /// What a reader must know about how the recording was read.
     pub notes: Vec<String>,
     /// The gait parameters.
@@ -140,6 +142,7 @@ impl Document {
                     duration_s: w.duration_s,
                     period_s: w.period.seconds(),
                     period: w.period,
+                    decoder_key: w.decoder.key(),
                     notes: w.notes.clone(),
                     summary: w.analysis.summary,
                     data_quality: w.quality,

@@ -70,6 +70,9 @@ pub struct Walk {
     pub duration_s: f64,
     /// The time between its frames, and where that came from.
     pub period: FramePeriod,
+    /// The phase decoder its phases came from (the class weights undone are those of the models
+    /// that made its probabilities).
+    pub decoder: Decoder,
     /// What a reader must know about how it was read (an assumed period, a recording cut short,
     /// a sensor clock that restarted), in plain words.
     pub notes: Vec<String>,
@@ -182,6 +185,7 @@ pub fn ltgad_walks(dirs: &[PathBuf], settings: &Settings) -> Result<Vec<Walk>> {
             about: About::default(),
             duration_s: rec.frames() as f64 * period.seconds(),
             period: *period,
+            decoder,
             notes: period.note().into_iter().collect(),
             frames,
             analysis,

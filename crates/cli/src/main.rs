@@ -15,6 +15,7 @@ mod reach;
 mod recording;
 mod retention;
 mod scene;
+mod sim_truth;
 mod status;
 mod values;
 

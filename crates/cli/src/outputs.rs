@@ -4,6 +4,7 @@
 
 use crate::live_gait::GaitChannel;
 use crate::recording;
+use crate::sim_truth::TruthFeed;
 use record::{GaitParameters, Prediction, Recorder};
 use std::io::Write;
 
@@ -32,6 +33,8 @@ pub struct Outputs {
     pub view: Option<live::LiveView>,
     /// The live gait analysis (and `--gait-out`).
     pub gait: GaitChannel,
+    /// The built-in simulator's truth, matched to each scan (`run --simulate`).
+    truth: Option<TruthFeed>,
     format: Format,
     buf: Vec<u8>,
 }
@@ -48,8 +51,25 @@ impl Outputs {
             recorder,
             view,
             gait,
+            truth: None,
             format,
             buf: Vec::with_capacity(1024),
+        }
+    }
+
+    /// Also records and publishes the simulator's truth of every scan.
+    pub fn with_truth(mut self, feed: TruthFeed) -> Outputs {
+        self.truth = Some(feed);
+        self
+    }
+
+    /// A truth read back from a recording: recorded again and published.
+    pub fn recorded_truth(&mut self, truth: &record::Truth) {
+        if let Some(r) = &self.recorder {
+            r.truth(truth);
+        }
+        if let Some(v) = self.view.as_mut() {
+            v.truth(truth);
         }
     }
 
@@ -71,13 +91,16 @@ impl Outputs {
         Ok(())
     }
 
-    /// A scan as received: recorded and published.
+    /// A scan as received: recorded and published (with the simulator's truth of it, if any).
     pub fn scan(&mut self, scan: &scip::Scan) {
         if let Some(r) = &self.recorder {
             r.scan(scan);
         }
         if let Some(v) = self.view.as_mut() {
             v.scan(scan);
+        }
+        if let Some(truth) = self.truth.as_mut().and_then(|f| f.take_for(scan)) {
+            self.recorded_truth(&truth);
         }
     }
 

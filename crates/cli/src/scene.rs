@@ -22,17 +22,21 @@ pub fn range_source(
 ) -> anyhow::Result<Box<dyn RangeSource>> {
     Ok(match scene {
         Scene::Room => Box::new(StaticRoom::default()),
-        Scene::Walker => {
-            let mut options = Options {
-                model,
-                seed,
-                crop_to_box: false,
-                ..Options::default()
-            };
-            options.heading.occlusions = occlusions;
-            Box::new(WalkerSource::new(&options)?)
-        }
+        Scene::Walker => Box::new(walker_source(model, seed, occlusions)?),
     })
+}
+
+/// The walker scene's source for a sensor `model`: a user walking behind the walker (`seed`,
+/// `occlusions` shape the walk), its legs not cropped to the tracking box.
+pub fn walker_source(model: Model, seed: u64, occlusions: bool) -> anyhow::Result<WalkerSource> {
+    let mut options = Options {
+        model,
+        seed,
+        crop_to_box: false,
+        ..Options::default()
+    };
+    options.heading.occlusions = occlusions;
+    Ok(WalkerSource::new(&options)?)
 }
 
 #[cfg(test)]

@@ -2,13 +2,18 @@
 
 use crate::RangeSource;
 use scip::Parameters;
-use walker::{Options, Walk, WalkerError};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use walker::{Options, Truth, Walk, WalkerError};
+
+/// Scans of truth a feed holds before it drops the newest (nobody reading it).
+pub const TRUTH_FEED_CAPACITY: usize = 1024;
 
 /// Serves a [`Walk`] to the simulated sensor: one simulated scan per sensor scan, placed at steps
 /// `AMIN..=AMAX` of the sensor's layout.
 pub struct WalkerSource {
     walk: Walk,
     scan: Vec<u32>,
+    feed: Option<SyncSender<(u64, Truth)>>,
 }
 
 impl WalkerSource {
@@ -16,7 +21,21 @@ impl WalkerSource {
     pub fn new(options: &Options) -> Result<WalkerSource, WalkerError> {
         let walk = Walk::new(options)?;
         let scan = vec![0; walk.beam_count()];
-        Ok(WalkerSource { walk, scan })
+        Ok(WalkerSource {
+            walk,
+            scan,
+            feed: None,
+        })
+    }
+
+    /// The truth of every scan served from now on, as `(t_ms, truth)` with the scan's
+    /// boot-relative time (the sensor's time stamp for a timer that starts at 0). It holds
+    /// [`TRUTH_FEED_CAPACITY`] scans; when the reader falls that far behind, newer ones are
+    /// dropped.
+    pub fn truth_feed(&mut self) -> Receiver<(u64, Truth)> {
+        let (tx, rx) = sync_channel(TRUTH_FEED_CAPACITY);
+        self.feed = Some(tx);
+        rx
     }
 }
 
@@ -26,9 +45,13 @@ impl RangeSource for WalkerSource {
         let first = self.walk.first_step() as usize;
         // Times only increase, and the buffer has the walk's beam count, so this cannot fail; a
         // scan of no returns is the safe answer should it ever.
-        if self.walk.scan_at(t_ms as f64, &mut self.scan).is_ok() {
+        if let Ok(truth) = self.walk.scan_at(t_ms as f64, &mut self.scan) {
             let n = self.scan.len().min(out.len().saturating_sub(first));
             out[first..first + n].copy_from_slice(&self.scan[..n]);
+            if let Some(feed) = &self.feed {
+                // Full (nobody reading) or disconnected: the scan is served all the same.
+                let _ = feed.try_send((t_ms, truth));
+            }
         }
     }
 }
@@ -61,5 +84,32 @@ mod tests {
         let mut later = vec![0u32; out.len()];
         source.ranges(500, &params, &mut later);
         assert_ne!(out, later, "the user moves");
+    }
+
+    #[test]
+    fn the_truth_feed_gives_each_served_scan_its_truth_and_never_blocks() {
+        let model = Model::Ubg04lxF01;
+        let params = model.parameters();
+        let options = Options {
+            model,
+            seed: 3,
+            ..Options::default()
+        };
+        let mut same = Walk::new(&options).unwrap();
+        let mut source = WalkerSource::new(&options).unwrap();
+        let feed = source.truth_feed();
+        let mut out = vec![0u32; params.amax as usize + 1];
+        let mut scan = vec![0u32; same.beam_count()];
+        for t in [0, 28, 56] {
+            source.ranges(t, &params, &mut out);
+            let (t_ms, truth) = feed.try_recv().unwrap();
+            assert_eq!(t_ms, t);
+            assert_eq!(truth, same.scan_at(t as f64, &mut scan).unwrap());
+        }
+        // Nobody reading: the feed fills up and the source goes on serving.
+        for k in 0..TRUTH_FEED_CAPACITY as u64 + 10 {
+            source.ranges(100 + 28 * k, &params, &mut out);
+        }
+        assert_eq!(feed.try_iter().count(), TRUTH_FEED_CAPACITY);
     }
 }

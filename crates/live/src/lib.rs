@@ -168,6 +168,16 @@ impl LiveView {
         }
     }
 
+    /// Publishes the simulated walker's truth of a scan on `/truth`.
+    pub fn truth(&mut self, t: &record::Truth) {
+        if let Some(c) = self.watched(Topic::Truth).cloned() {
+            c.log_with_meta(
+                self.encoder.truth(t),
+                PartialMetadata::with_log_time(t.host_time_ns),
+            );
+        }
+    }
+
     /// Publishes a `/diagnostics` message.
     pub fn diagnostics(&mut self, d: &Diagnostics) {
         if let Some(c) = self.watched(Topic::Diagnostics).cloned() {

@@ -32,11 +32,14 @@ pub enum Topic {
     Diagnostics,
     /// `/gait/parameters`: `ltgad.GaitParameters`, one per completed stride.
     GaitParameters,
+    /// `/truth`: `ltgad.Truth`, the simulated walker's true legs and phase per scan (only in
+    /// recordings of the built-in simulator).
+    Truth,
 }
 
 impl Topic {
     /// Every channel, in the order they are registered in a file.
-    pub const ALL: [Topic; 7] = [
+    pub const ALL: [Topic; 8] = [
         Topic::Scan,
         Topic::Transform,
         Topic::Legs,
@@ -44,6 +47,7 @@ impl Topic {
         Topic::Gait,
         Topic::Diagnostics,
         Topic::GaitParameters,
+        Topic::Truth,
     ];
 
     /// The topic name.
@@ -56,6 +60,7 @@ impl Topic {
             Topic::Gait => "/gait",
             Topic::Diagnostics => "/diagnostics",
             Topic::GaitParameters => "/gait/parameters",
+            Topic::Truth => "/truth",
         }
     }
 
@@ -74,6 +79,7 @@ impl Topic {
             Topic::Gait => "ltgad.Gait",
             Topic::Diagnostics => "ltgad.Diagnostics",
             Topic::GaitParameters => "ltgad.GaitParameters",
+            Topic::Truth => "ltgad.Truth",
         }
     }
 
@@ -87,6 +93,7 @@ impl Topic {
             Topic::Gait => include_str!("../schemas/ltgad.Gait.json"),
             Topic::Diagnostics => include_str!("../schemas/ltgad.Diagnostics.json"),
             Topic::GaitParameters => include_str!("../schemas/ltgad.GaitParameters.json"),
+            Topic::Truth => include_str!("../schemas/ltgad.Truth.json"),
         }
     }
 }

@@ -4,6 +4,7 @@
 use crate::foxglove::{FrameTransform, LaserScanOut, LegScene};
 use crate::parameters::GaitParameters;
 use crate::prediction::{Diagnostics, GaitMessage, Prediction, TrackMessage};
+use crate::truth::Truth;
 use geom::{Mounting, ScanGeometry};
 use serde::Serialize;
 
@@ -78,5 +79,10 @@ impl Encoder {
     /// `/gait/parameters`.
     pub fn gait_parameters(&mut self, g: &GaitParameters) -> &[u8] {
         self.json(g)
+    }
+
+    /// `/truth`.
+    pub fn truth(&mut self, t: &Truth) -> &[u8] {
+        self.json(t)
     }
 }

@@ -16,6 +16,7 @@
 //! | `/gait` | `ltgad.Gait` | phase, code and the four probabilities |
 //! | `/diagnostics` | `ltgad.Diagnostics` | driver counters, link events, latency percentiles |
 //! | `/gait/parameters` | `ltgad.GaitParameters` | cadence, step/stride times, phase percentages, step length/width, speed, symmetry, variability and turns of the last minute of walking, after every stride |
+//! | `/truth` | `ltgad.Truth` | only from the built-in simulator: the shins' true centres and the true phase of every scan |
 //!
 //! Metadata records: `ltgad` (version, command line, mounting, configuration), `sensor` (`PP`,
 //! `VV` and `II` fields) and `models` (the model spec). Log times are host receive times, never
@@ -44,6 +45,7 @@ pub mod prediction;
 mod reader;
 mod recorder;
 mod sink;
+pub mod truth;
 
 pub use channels::Topic;
 pub use encode::Encoder;
@@ -55,3 +57,4 @@ pub use prediction::{DiagnosticEvent, Diagnostics, Gait, Latency, Leg, Legs, Pre
 pub use reader::{Entry, Reader, RecordedScan};
 pub use recorder::{Destination, Recorder, RecorderOptions, State, Status};
 pub use sink::{McapSink, SinkOptions};
+pub use truth::Truth;

@@ -13,6 +13,7 @@ use crate::foxglove::{FrameTransform, LaserScan};
 use crate::metadata::{parse_parameters, SENSOR};
 use crate::parameters::GaitParameters;
 use crate::prediction::{self, Diagnostics, GaitMessage, Prediction, TrackMessage};
+use crate::truth::Truth;
 use geom::ScanGeometry;
 use mcap::records::Record;
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
@@ -88,6 +89,8 @@ pub enum Entry {
     Diagnostics(Diagnostics),
     /// A `/gait/parameters` message.
     GaitParameters(Box<GaitParameters>),
+    /// A `/truth` message (recordings of the built-in simulator).
+    Truth(Box<Truth>),
     /// A `/tf` message.
     Transform(FrameTransform),
     /// Any other message (`/legs`, or a channel of another tool), with its log time.
@@ -326,6 +329,9 @@ impl Reader {
                 serde_json::from_slice(data).map_err(|e| parse(self, e))?,
             )),
             Topic::GaitParameters => Some(Entry::GaitParameters(Box::new(
+                serde_json::from_slice(data).map_err(|e| parse(self, e))?,
+            ))),
+            Topic::Truth => Some(Entry::Truth(Box::new(
                 serde_json::from_slice(data).map_err(|e| parse(self, e))?,
             ))),
             Topic::Track => {

@@ -12,6 +12,7 @@ use crate::naming::file_name_for;
 use crate::parameters::GaitParameters;
 use crate::prediction::{DiagnosticEvent, Diagnostics, Latency, Prediction};
 use crate::sink::{McapSink, SinkOptions};
+use crate::truth::Truth;
 use scip::{Info, Parameters, Scan, Version};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -109,6 +110,7 @@ enum Command {
     Scan(ScanData),
     Prediction(Box<Prediction>),
     GaitParameters(Box<GaitParameters>),
+    Truth(Box<Truth>),
     Event(DiagnosticEvent, String, u64),
     Finish,
 }
@@ -254,6 +256,11 @@ impl Recorder {
     /// Queues the gait parameters of a completed stride for `/gait/parameters`.
     pub fn gait_parameters(&self, parameters: &GaitParameters) {
         self.send(Command::GaitParameters(Box::new(*parameters)));
+    }
+
+    /// Queues the simulated walker's truth of a scan for `/truth`.
+    pub fn truth(&self, truth: &Truth) {
+        self.send(Command::Truth(Box::new(truth.clone())));
     }
 
     /// Queues a `/diagnostics` message about a link event, stamped now.
@@ -478,6 +485,7 @@ impl Worker {
                 sink.prediction(&p)?;
             }
             Command::GaitParameters(g) => sink.gait_parameters(&g)?,
+            Command::Truth(t) => sink.truth(&t)?,
             Command::Event(event, detail, host) => self.report(event, detail, host)?,
             Command::Finish => {}
         }

@@ -8,6 +8,7 @@ use crate::metadata::{sensor_fields, RunInfo, MODELS, RUN, SENSOR};
 use crate::naming::rfc3339;
 use crate::parameters::GaitParameters;
 use crate::prediction::{Diagnostics, Prediction};
+use crate::truth::Truth;
 use geom::{Mounting, ScanGeometry};
 use mcap::records::{MessageHeader, Metadata};
 use scip::{Info, Parameters, Version};
@@ -301,6 +302,14 @@ impl McapSink {
         self.start_chunk_if_due(host, sensor)?;
         let data = self.encoder.gait_parameters(g);
         self.out.put(Topic::GaitParameters, host, sensor, data)
+    }
+
+    /// Writes one `/truth` message, logged at its scan's host time.
+    pub fn truth(&mut self, t: &Truth) -> Result<(), RecordError> {
+        let (host, sensor) = (t.host_time_ns, t.timestamp_ms);
+        self.start_chunk_if_due(host, sensor)?;
+        let data = self.encoder.truth(t);
+        self.out.put(Topic::Truth, host, sensor, data)
     }
 
     /// Writes one `/diagnostics` message, logged at its host time.

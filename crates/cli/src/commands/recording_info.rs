@@ -50,6 +50,8 @@ pub struct Info {
     pub segments: u64,
     /// `/gait/parameters` messages (one per stride the live analysis completed).
     pub gait_parameters: u64,
+    /// Scans with the built-in simulator's truth (`/truth`; 0 for a real sensor).
+    pub truth: u64,
     /// Cadence of the last of them, steps/min.
     pub last_cadence_steps_per_min: Option<f64>,
     /// `MODL` and `SERI` of the sensor record.
@@ -125,6 +127,7 @@ pub fn inspect(file: &Path) -> anyhow::Result<Info> {
                     last_segment = Some(p.segment);
                 }
             }
+            Ok(Entry::Truth(_)) => info.truth += 1,
             Ok(Entry::GaitParameters(g)) => {
                 info.gait_parameters += 1;
                 info.last_cadence_steps_per_min = g.parameters.cadence_steps_per_min;
@@ -232,6 +235,12 @@ fn print_text(i: &Info) {
         "  strides     {} gait parameter updates{cadence}",
         i.gait_parameters
     );
+    if i.truth > 0 {
+        println!(
+            "  truth       {} scans with the simulator's true legs and phase",
+            i.truth
+        );
+    }
     println!("  source      {}", or_none(&i.source));
     println!("  patient     {}", or_none(&i.patient));
     println!("  session     {}", or_none(&i.session));

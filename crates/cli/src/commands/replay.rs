@@ -250,6 +250,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .strides
                     .compare(&*recorded, last_stride.as_ref(), |g| *g)
             }
+            // A simulated walk stays scoreable.
+            Entry::Truth(truth) => outputs.recorded_truth(&truth),
             _ => {}
         }
     }

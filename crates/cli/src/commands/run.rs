@@ -15,7 +15,8 @@ pub use crate::outputs::Format;
 use crate::outputs::Outputs;
 use crate::recording::{self, LiveArgs, RecordArgs};
 use crate::retention::{Limits, Retention};
-use crate::scene::{range_source, Scene};
+use crate::scene::walker_source;
+use crate::sim_truth::TruthFeed;
 use crate::{status, values};
 use anyhow::Context;
 use geom::Mounting;
@@ -107,23 +108,25 @@ pub struct Args {
 /// The built-in simulated walker sensor (`model`, walk `seed`), served on an ephemeral loopback
 /// port.
 pub fn simulated_sensor(model: Model, seed: u64) -> anyhow::Result<(Endpoint, SimThread)> {
-    start_simulated(model, seed, false)
+    start_simulated(model, seed, false).map(|(e, t, _)| (e, t))
 }
 
+/// The simulated sensor, and the feed of its walker's truth.
 fn start_simulated(
     model: Model,
     seed: u64,
     occlusions: bool,
-) -> anyhow::Result<(Endpoint, SimThread)> {
-    let source = range_source(Scene::Walker, model, seed, occlusions)?;
-    let sensor = SimSensor::with_source(SimConfig::for_model(model), source)?;
+) -> anyhow::Result<(Endpoint, SimThread, TruthFeed)> {
+    let mut source = walker_source(model, seed, occlusions)?;
+    let feed = TruthFeed::new(source.truth_feed());
+    let sensor = SimSensor::with_source(SimConfig::for_model(model), Box::new(source))?;
     let server = TcpServer::bind("127.0.0.1:0")?;
     let port = server.local_addr().port();
     let endpoint = Endpoint::Tcp {
         host: "127.0.0.1".into(),
         port,
     };
-    Ok((endpoint, server.spawn(sensor)))
+    Ok((endpoint, server.spawn(sensor), feed))
 }
 
 /// The sensor named on the command line, if any.
@@ -223,16 +226,17 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
             ..PipelineConfig::default()
         },
     )?;
-    let (endpoint, simulator) = match named {
-        Some(endpoint) => (endpoint, None),
+    let (endpoint, simulator, truth) = match named {
+        Some(endpoint) => (endpoint, None, None),
         None => {
-            let (endpoint, thread) = start_simulated(args.sim_model, args.seed, args.occlusions)?;
+            let (endpoint, thread, truth) =
+                start_simulated(args.sim_model, args.seed, args.occlusions)?;
             eprintln!(
                 "SIMULATED: no sensor named; the built-in simulated {} with a simulated user \
                  walking, at {endpoint} (not a patient)",
                 args.sim_model.name()
             );
-            (endpoint, Some(thread))
+            (endpoint, Some(thread), Some(truth))
         }
     };
     let simulated = simulator.is_some();
@@ -265,7 +269,10 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
         r.models(models_fields);
     }
     let view = args.live.start(mounting)?;
-    let outputs = Outputs::new(recorder, view, gait, args.format);
+    let mut outputs = Outputs::new(recorder, view, gait, args.format);
+    if let Some(feed) = truth {
+        outputs = outputs.with_truth(feed);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst))

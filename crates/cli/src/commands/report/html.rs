@@ -3,6 +3,7 @@
 use super::svg::{self, Series, LEFT, PHASE_COLOURS, RIGHT};
 use super::tables;
 use analysis::about::About;
+use analysis::compare::Reference;
 use analysis::report::Accuracy;
 use analysis::walk::{Settings, Tracked, Walk};
 use std::fmt::Write as _;
@@ -58,7 +59,7 @@ pub fn page(walks: &[Walk], settings: &Settings) -> String {
         h.push_str(&stride_overlay(walks));
     }
     for w in walks {
-        walk_section(&mut h, w, settings, &accuracy);
+        walk_section(&mut h, w, &accuracy);
     }
     h.push_str(tables::REFERENCES);
     h.push_str("</body></html>\n");
@@ -95,7 +96,7 @@ fn about(h: &mut String, a: &About) {
     h.push_str("</table>");
 }
 
-fn walk_section(h: &mut String, w: &Walk, settings: &Settings, accuracy: &[Accuracy]) {
+fn walk_section(h: &mut String, w: &Walk, accuracy: &[Accuracy]) {
     let _ = write!(h, "<section><h2>{}</h2>", esc(&w.name));
     about(h, &w.about);
     let _ = write!(
@@ -114,8 +115,13 @@ fn walk_section(h: &mut String, w: &Walk, settings: &Settings, accuracy: &[Accur
     h.push_str("<h3>Data quality</h3>");
     h.push_str(&tables::quality(w));
     if let Some(c) = &w.vs_annotations {
-        h.push_str("<h3>Against the recording's gait annotations</h3>");
-        h.push_str(&tables::vs_annotations(c, &settings.decoder));
+        h.push_str(match c.reference {
+            Reference::Annotations => "<h3>Against the recording's gait annotations</h3>",
+            Reference::SimulatorTruth => {
+                "<h3>Against the simulator's truth (exact phases of the simulated walk)</h3>"
+            }
+        });
+        h.push_str(&tables::vs_annotations(c, &w.decoder));
     }
     h.push_str("<h3>Leg trajectories</h3><p class=\"note\">Distance of each shin from the laser (y, m; smaller = further forward). Lines break where the leg is occluded or untracked.</p>");
     let (t0, t1) = span(&w.frames);

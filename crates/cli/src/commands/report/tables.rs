@@ -1,7 +1,7 @@
 //! The report's HTML tables, and the typical ranges it compares against.
 
 use super::html::esc;
-use analysis::compare::Comparison;
+use analysis::compare::{Comparison, Reference};
 use analysis::report::Accuracy;
 use analysis::{Decoder, Phases, Walk};
 use gait::{Stat, Stride, Summary};
@@ -278,8 +278,12 @@ pub fn vs_annotations(c: &Comparison, d: &Decoder) -> String {
     };
     let s = &p.summary;
     format!(
-        "<table><tr><th>over {} labelled frames</th><th>annotated phases</th><th>this report</th><th>difference</th></tr>{}{}{}<tr><td>strides</td><td>{}</td><td>{}</td><td></td></tr><tr><td>turns (strides)</td><td>{} ({})</td><td>{} ({})</td><td></td></tr><tr><td>phase accuracy</td><td></td><td>{:.1} %</td><td></td></tr></table>",
+        "<table><tr><th>over {} labelled frames</th><th>{}</th><th>this report</th><th>difference</th></tr>{}{}{}<tr><td>strides</td><td>{}</td><td>{}</td><td></td></tr><tr><td>turns (strides)</td><td>{} ({})</td><td>{} ({})</td><td></td></tr><tr><td>phase accuracy</td><td></td><td>{:.1} %</td><td></td></tr></table>",
         c.frames,
+        match c.reference {
+            Reference::Annotations => "annotated phases",
+            Reference::SimulatorTruth => "true phases",
+        },
         row("cadence (steps/min)", a.cadence_steps_per_min, s.cadence_steps_per_min, p.error.cadence_steps_per_min, 1),
         row("double support (%)", mean(&a.double_support_pct), mean(&s.double_support_pct), p.error.double_support_pct, 1),
         row("stride time (s)", mean(&a.stride_time_s), mean(&s.stride_time_s), p.error.stride_time_s, 3),
