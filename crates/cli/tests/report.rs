@@ -321,7 +321,8 @@ fn report_of_an_mcap_recording_agrees_with_the_live_parameters() {
     let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
     let walk = &doc["walks"][0];
     assert_eq!(walk["name"], "walk.mcap");
-    assert!(walk["vs_annotations"].is_null());
+    // A simulated run is compared with the simulator's truth (crates/cli/tests/sim_truth.rs).
+    assert_eq!(walk["vs_annotations"]["reference"], "simulator_truth");
     assert_eq!(walk["data_quality"]["tracked_frames"], 400);
     // Same predictions, same smoother: the live window's last numbers are those of the file's
     // first strides (the file may end with one more stride, which the live analysis would have
