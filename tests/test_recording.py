@@ -35,6 +35,7 @@ TOPICS = {
     "/gait": "ltgad.Gait",
     "/diagnostics": "ltgad.Diagnostics",
     "/gait/parameters": "ltgad.GaitParameters",
+    "/truth": "ltgad.Truth",
 }
 SCANS = 400  # 11.2 s of the simulated walker: four or more strides once the user is in view (20 scans)
 
@@ -109,6 +110,7 @@ def test_every_message_validates_against_its_schema(walk):
             assert not errors, f"{channel.topic} message at {message.log_time}: {errors[0].message}"
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
     assert counts["/scan"] == counts["/legs"] == counts["/legs/track"] == counts["/gait"] == SCANS
+    assert counts["/truth"] == SCANS, "the built-in simulator's truth of every scan"
     assert counts["/tf"] >= 1 and counts["/diagnostics"] >= 2, counts
     assert counts["/gait/parameters"] == len(strides) >= 4, counts
 
