@@ -43,30 +43,30 @@ pub fn walker_source(model: Model, seed: u64, occlusions: bool) -> anyhow::Resul
 mod tests {
     use super::*;
 
-    #[test]
-    fn each_scene_serves_its_own_ranges() {
+    /// Returns 0.25-1.0 m away within 40 steps of straight ahead (where shins stand) of one
+    /// source's scans at 0 and at 500 ms.
+    fn near_ahead(scene: Scene) -> [Vec<u32>; 2] {
         let model = Model::Ubg04lxF01;
         let params = model.parameters();
-        let scan = |scene| {
-            let mut source = range_source(scene, model, 3, false).unwrap();
+        let mut source = range_source(scene, model, 3, false).unwrap();
+        [0, 500].map(|t_ms| {
             let mut out = vec![0u32; params.amax as usize + 1];
-            source.ranges(0, &params, &mut out);
-            out
-        };
-        let mut room = vec![0u32; params.amax as usize + 1];
-        StaticRoom::default().ranges(0, &params, &mut room);
-        assert_eq!(scan(Scene::Room), room);
-        let mut walker = vec![0u32; room.len()];
-        let options = Options {
-            model,
-            seed: 3,
-            crop_to_box: false,
-            ..Options::default()
-        };
-        WalkerSource::new(&options)
-            .unwrap()
-            .ranges(0, &params, &mut walker);
-        assert_eq!(scan(Scene::Walker), walker);
-        assert_ne!(room, walker);
+            source.ranges(t_ms, &params, &mut out);
+            let ahead = params.afrt as usize;
+            out[ahead - 40..ahead + 40]
+                .iter()
+                .map(|&r| if (250..1000).contains(&r) { r } else { 0 })
+                .collect()
+        })
+    }
+
+    #[test]
+    fn the_walker_scene_has_moving_shins_in_front_and_the_room_has_none() {
+        let [legs, later] = near_ahead(Scene::Walker);
+        assert!(legs.iter().filter(|&&r| r > 0).count() >= 10, "{legs:?}");
+        assert_ne!(legs, later, "the user moves");
+        let [room, later] = near_ahead(Scene::Room);
+        assert!(room.iter().all(|&r| r == 0), "{room:?}");
+        assert_eq!(room, later, "the room stands still");
     }
 }

@@ -1,5 +1,6 @@
 //! `ltgad run --gait-out`: the live gait parameters on the `/gait/parameters` channel, one line
-//! per completed stride, over 300 scans (8.4 s) of the built-in simulated walker.
+//! per completed stride, over 300 scans (8.4 s) of the built-in simulated walker; the cadence is
+//! checked against the simulator's truth of the same run (recorded on `/truth`).
 
 mod common;
 
@@ -7,6 +8,7 @@ mod common;
 fn run_writes_gait_parameters_per_stride() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("gait.jsonl");
+    let mcap = tmp.path().join("walk.mcap");
     let out = common::ltgad()
         .args([
             "run",
@@ -20,6 +22,8 @@ fn run_writes_gait_parameters_per_stride() {
         ])
         .arg("--gait-out")
         .arg(&path)
+        .arg("--record")
+        .arg(&mcap)
         .output()
         .unwrap();
     common::ok(&out);
@@ -47,6 +51,21 @@ fn run_writes_gait_parameters_per_stride() {
         let cadence = p["cadence_steps_per_min"].as_f64().unwrap();
         assert!((60.0..=125.0).contains(&cadence), "{l}");
     }
+    // The last line's cadence against the true cadence of the run: a wrong frame period (28 ms
+    // read as 25 ms is 12 %) misses by 8 steps/min or more.
+    let report = common::run(&["report", mcap.to_str().unwrap(), "--json"]);
+    common::ok(&report);
+    let doc: serde_json::Value = serde_json::from_slice(&report.stdout).unwrap();
+    let truth = doc["walks"][0]["vs_annotations"]["annotated"]["cadence_steps_per_min"]
+        .as_f64()
+        .unwrap();
+    let live = lines.last().unwrap()["parameters"]["cadence_steps_per_min"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (live - truth).abs() <= 3.0,
+        "live {live} vs true {truth} steps/min"
+    );
     // The per-scan JSON on stdout is unchanged by the gait channel.
     let first = String::from_utf8_lossy(&out.stdout);
     let frame: serde_json::Value = serde_json::from_str(first.lines().next().unwrap()).unwrap();

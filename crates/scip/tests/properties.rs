@@ -129,6 +129,43 @@ proptest! {
             }
         });
         let _ = Request::parse(&bytes);
-        prop_assert!(checksum(&bytes) >= 0x30 && checksum(&bytes) <= 0x6F);
     }
+
+    /// An MD scan of 11 steps (100-110) with random ranges decodes to them, and any one data
+    /// character changed by one (a flipped low bit) is refused: the checksum catches it.
+    #[test]
+    fn a_changed_data_character_is_caught(
+        ranges in proptest::collection::vec(0u32..(1 << 18), 11),
+        at in any::<prop::sample::Index>(),
+    ) {
+        let data: Vec<u8> = ranges.iter().flat_map(|&r| encode(r, 3)).collect();
+        let block = |line: &[u8]| {
+            let mut b = b"MD0100011000001;MD00000222\n99b\nCl21B\n".to_vec();
+            b.extend_from_slice(line);
+            b.extend_from_slice(b"\n\n");
+            b
+        };
+        let mut line = data.clone();
+        line.push(checksum(&data));
+        let decoded = decode_block(&block(&line));
+        prop_assert_eq!(decoded.map(|s| s.ranges), Ok(ranges.clone()));
+        let k = at.index(data.len());
+        let mut bad = line.clone();
+        bad[k] ^= 0x01;
+        prop_assert!(decode_block(&block(&bad)).is_err(), "flipped character {k} accepted");
+    }
+}
+
+/// Decodes the one block of `bytes` as a scan.
+fn decode_block(bytes: &[u8]) -> Result<Scan, String> {
+    let mut framer = Framer::default();
+    let mut out = Err("no block".to_string());
+    framer.feed(bytes, |b| {
+        let mut scan = Scan::new();
+        out = match b {
+            Ok(block) => scan.decode(&block).map(|_| scan).map_err(|e| e.to_string()),
+            Err(e) => Err(e.to_string()),
+        };
+    });
+    out
 }
