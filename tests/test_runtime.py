@@ -17,7 +17,7 @@ MODELS = REPO / "models"
 
 
 def _spec() -> dict:
-    return json.loads((MODELS / "model-spec.json").read_text().replace("NaN", "null"))
+    return json.loads((MODELS / "model-spec.json").read_text())
 
 
 class Reference:

@@ -14,7 +14,7 @@ fn shipped_models_reproduce_the_model_card_on_a_real_recording() {
     let root = dataset::testdata::real_data(env!("CARGO_MANIFEST_DIR"));
     let name = "p1_2.a";
     let spec_text = std::fs::read_to_string(models_dir().join("model-spec.json")).unwrap();
-    let spec: serde_json::Value = serde_json::from_str(&spec_text.replace("NaN", "null")).unwrap();
+    let spec: serde_json::Value = serde_json::from_str(&spec_text).unwrap();
     let card = &spec["metrics"]["real_training_data"]["per_recording"][name];
     assert!(
         card.is_object(),

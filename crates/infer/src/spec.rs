@@ -204,38 +204,6 @@ impl Reader<'_> {
     }
 }
 
-/// Python's `json` writes `NaN`, `Infinity` and `-Infinity` for non-finite floats (the spec's
-/// metrics have them); JSON has no such tokens, so they are read as `null`. Strings are left alone.
-fn non_finite_as_null(text: &str) -> std::borrow::Cow<'_, str> {
-    if !text.contains("NaN") && !text.contains("Infinity") {
-        return text.into();
-    }
-    let mut out = String::with_capacity(text.len());
-    let mut in_string = false;
-    let mut escaped = false;
-    let mut rest = text;
-    while let Some(c) = rest.chars().next() {
-        if in_string {
-            in_string = c != '"' || escaped;
-            escaped = c == '\\' && !escaped;
-        } else if c == '"' {
-            in_string = true;
-        } else {
-            let token = ["-Infinity", "Infinity", "NaN"]
-                .into_iter()
-                .find(|t| rest.starts_with(t));
-            if let Some(t) = token {
-                out.push_str("null");
-                rest = &rest[t.len()..];
-                continue;
-            }
-        }
-        out.push(c);
-        rest = &rest[c.len_utf8()..];
-    }
-    out.into()
-}
-
 /// `[frames, 1, 112, 112]`-style text of a shape.
 pub fn fmt_shape(shape: &[Option<usize>]) -> String {
     let dims: Vec<String> = shape
@@ -254,11 +222,18 @@ impl ModelSpec {
             path: path.clone(),
             source,
         })?;
-        let document: Value =
-            serde_json::from_str(&non_finite_as_null(&text)).map_err(|e| Error::SpecSyntax {
-                path: path.clone(),
-                message: format!("not valid JSON: {e}"),
-            })?;
+        let document: Value = serde_json::from_str(&text).map_err(|e| Error::SpecSyntax {
+            path: path.clone(),
+            message: format!(
+                "not valid JSON: {e}{}",
+                if text.contains("NaN") || text.contains("Infinity") {
+                    " (NaN and Infinity are not JSON: re-export the models with the current \
+                         training package, which writes null)"
+                } else {
+                    ""
+                }
+            ),
+        })?;
         let r = Reader { path: &path };
         let format = r.str(&document, "format")?;
         if format != "ltgad-model-spec" {
@@ -356,18 +331,4 @@ fn check_sha(r: &Reader, dir: &Path, key: &str, g: &GraphSpec) -> Result<(), Err
         ));
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn non_finite_tokens_become_null_outside_strings() {
-        let text = r#"{"a": NaN, "b": [-Infinity, Infinity], "c": "NaN \" Infinity", "d": 1}"#;
-        let v: Value = serde_json::from_str(&non_finite_as_null(text)).unwrap();
-        assert!(v["a"].is_null() && v["b"][0].is_null() && v["b"][1].is_null());
-        assert_eq!(v["c"], "NaN \" Infinity");
-        assert_eq!(v["d"], 1);
-    }
 }

@@ -10,9 +10,7 @@ use std::path::Path;
 
 fn edit(dir: &Path, f: impl FnOnce(&mut Value)) {
     let path = dir.join("model-spec.json");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace("NaN", "null");
+    let text = std::fs::read_to_string(&path).unwrap();
     let mut v: Value = serde_json::from_str(&text).unwrap();
     f(&mut v);
     std::fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
@@ -100,6 +98,17 @@ fn missing_fields_files_and_corrupt_graphs_are_errors() {
     let err = load_err(&dir);
     assert!(
         matches!(err, Error::SpecSyntax { .. }) && err.to_string().contains("`gait.file`"),
+        "{err}"
+    );
+
+    // NaN is not JSON (the training package writes null): refused, saying how to mend it.
+    let dir = models_copy("nan");
+    let path = dir.join("model-spec.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text.replacen("{", "{\"metric\": NaN,", 1)).unwrap();
+    let err = load_err(&dir);
+    assert!(
+        matches!(err, Error::SpecSyntax { .. }) && err.to_string().contains("re-export"),
         "{err}"
     );
 

@@ -32,7 +32,7 @@ def bundle_and_config(checkpoint: str | None) -> tuple[Bundle, dict]:
     if checkpoint:
         bundle, _, ckpt = load_checkpoint(Path(checkpoint))
         return bundle, ckpt["config"]
-    spec = json.loads((ROOT / "models" / "model-spec.json").read_text().replace("NaN", "null"))
+    spec = json.loads((ROOT / "models" / "model-spec.json").read_text())
     cfg = spec["config"]
     bundle = Bundle(
         from_dict(CNNConfig, cfg["cnn"]),
@@ -72,7 +72,7 @@ def torch_eager(bundle: Bundle):
 
 
 def onnxruntime_python(model_dir: Path):
-    spec = json.loads((model_dir / "model-spec.json").read_text().replace("NaN", "null"))
+    spec = json.loads((model_dir / "model-spec.json").read_text())
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = 1
     opts.inter_op_num_threads = 1
