@@ -6,14 +6,12 @@
 use serde_json::Value;
 
 mod common;
-use common::{failed, ok, run as ltgad};
+use common::{failed, json, ok, run as ltgad};
 
 fn report_json(file: &str, extra: &[&str]) -> Value {
     let mut args = vec!["report", file, "--json"];
     args.extend_from_slice(extra);
-    let out = ltgad(&args);
-    ok(&out);
-    serde_json::from_slice(&out.stdout).unwrap()
+    json(&args)
 }
 
 #[test]

@@ -3,16 +3,8 @@
 //! compares the predicted phases with them (`vs_annotations.reference = "simulator_truth"`). The
 //! simulator's default walk has a stance share of 0.6, so 2 · 0.6 − 1 = 20 % double support.
 
-use serde_json::Value;
-
 mod common;
-use common::{ok, run as ltgad};
-
-fn json(args: &[&str]) -> Value {
-    let out = ltgad(args);
-    ok(&out);
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+use common::{json, ok, run as ltgad};
 
 #[test]
 fn a_simulated_run_is_scored_against_the_simulators_truth() {

@@ -61,15 +61,20 @@ mod tests {
     use super::*;
     use scip::Model;
 
-    #[test]
-    fn the_walkers_legs_stand_in_front_of_the_laser() {
+    /// The UBG-04LX-F01's parameters and the options of walk 3 for it.
+    fn walk_3() -> (Parameters, Options) {
         let model = Model::Ubg04lxF01;
-        let params = model.parameters();
         let options = Options {
             model,
             seed: 3,
             ..Options::default()
         };
+        (model.parameters(), options)
+    }
+
+    #[test]
+    fn the_walkers_legs_stand_in_front_of_the_laser() {
+        let (params, options) = walk_3();
         let mut source = WalkerSource::new(&options).unwrap();
         let mut out = vec![0u32; params.amax as usize + 1];
         source.ranges(0, &params, &mut out);
@@ -88,13 +93,7 @@ mod tests {
 
     #[test]
     fn the_truth_feed_gives_each_served_scan_its_truth_and_never_blocks() {
-        let model = Model::Ubg04lxF01;
-        let params = model.parameters();
-        let options = Options {
-            model,
-            seed: 3,
-            ..Options::default()
-        };
+        let (params, options) = walk_3();
         let mut same = Walk::new(&options).unwrap();
         let mut source = WalkerSource::new(&options).unwrap();
         let feed = source.truth_feed();

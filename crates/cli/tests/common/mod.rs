@@ -22,6 +22,14 @@ pub fn ok(out: &Output) -> String {
     stderr
 }
 
+/// The JSON on stdout of `ltgad ARGS`, which must succeed.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    ok(&out);
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)))
+}
+
 /// The stderr of a run that must have exited with `code`; fails the test with that stderr
 /// otherwise.
 pub fn failed(out: &Output, code: i32) -> String {
