@@ -381,3 +381,41 @@ fn a_recorded_run_has_its_strides_gait_parameters_and_replay_reproduces_them() {
     assert!(stderr.contains(&want), "{stderr}");
     assert!(!stderr.contains("first difference"), "{stderr}");
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_printing_commands_quietly() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let tmp = tempfile::tempdir().unwrap();
+    let walk = tmp.path().join("walk.mcap");
+    common::ok(&common::run(&[
+        "run",
+        "--simulate",
+        "--scans",
+        "40",
+        "--record",
+        walk.to_str().unwrap(),
+    ]));
+    let files: Vec<&str> = vec![walk.to_str().unwrap(); 400];
+    let mut child = common::ltgad()
+        .args(["recording", "info"])
+        .args(&files)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read one line, then close the pipe (as `| head -1` does).
+    let mut first = [0u8; 64];
+    let n = child.stdout.take().unwrap().read(&mut first).unwrap();
+    assert!(n > 0);
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(status.code(), Some(101), "{err}");
+}

@@ -1,7 +1,17 @@
 //! The one error type of the crate.
 
+use crate::locate::Damage;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// Where the damage is, for the message: the damaged record when found, else where the reader
+/// stopped.
+fn place(damage: Option<&Damage>, offset: u64, size: u64) -> String {
+    match damage {
+        Some(d) => format!("the damage: {} (of {size} bytes)", d.what),
+        None => format!("the reader stopped at byte {offset} of {size}"),
+    }
+}
 
 /// What went wrong writing or reading a recording. Every variant names the file.
 #[derive(Debug, Error)]
@@ -25,20 +35,24 @@ pub enum RecordError {
     },
     /// The file is not a readable MCAP from this point on.
     #[error(
-        "{}: {what} (at or after byte {offset} of {size}; {messages} messages read before it)",
-        path.display()
+        "{}: {what} ({}; {messages} messages read before it)",
+        path.display(),
+        place(damage.as_ref(), *offset, *size)
     )]
     Corrupt {
         /// The file.
         path: PathBuf,
         /// What the reader found wrong.
         what: String,
-        /// Bytes of the file consumed by the reader when it failed.
+        /// Bytes of the file consumed by the reader when it failed (the end of the record it
+        /// was reading, not where the damage is).
         offset: u64,
         /// The file's size.
         size: u64,
         /// Messages read successfully before the failure.
         messages: u64,
+        /// The first damaged record, found by walking the file's records.
+        damage: Option<Damage>,
     },
     /// The file stops early: it was not finished (a crash, a full disk, a copy in progress).
     /// Everything before was read.

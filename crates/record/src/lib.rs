@@ -38,6 +38,7 @@ pub mod channels;
 pub mod encode;
 mod error;
 pub mod foxglove;
+pub mod locate;
 pub mod metadata;
 mod naming;
 pub mod parameters;

@@ -183,6 +183,7 @@ impl Reader {
             offset: self.consumed,
             size: self.size,
             messages: self.messages,
+            damage: crate::locate::locate(&self.path),
         }
     }
 

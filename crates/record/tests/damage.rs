@@ -116,6 +116,58 @@ fn corruption_is_an_error_naming_what_is_wrong_never_a_panic() {
 }
 
 #[test]
+fn a_flip_inside_a_chunk_is_named_by_the_chunk_it_is_in() {
+    let dir = tempfile::tempdir().unwrap();
+    let (bytes, _) = small_recording(&dir.path().join("full.mcap"));
+    // The chunks, from the file's own index (mcap's summary reader).
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    assert!(summary.chunk_indexes.len() >= 3);
+    for chunk in &summary.chunk_indexes {
+        let start = chunk.chunk_start_offset;
+        let flip = (start + chunk.chunk_length - 40) as usize;
+        let mut damaged = bytes.clone();
+        damaged[flip] ^= 0x01;
+        let (_, err) = read_bytes(dir.path(), &damaged);
+        let err = err.expect("a flipped chunk byte is noticed");
+        let text = err.to_string();
+        assert!(
+            text.contains(&format!("chunk record at byte {start}:")),
+            "flip at {flip} in the chunk at {start}: {text}"
+        );
+        match err {
+            RecordError::Corrupt {
+                damage: Some(d), ..
+            } => {
+                assert!(d.offset <= flip as u64 && (flip as u64) < start + chunk.chunk_length);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // A flipped byte in a metadata value (outside the chunks, no CRC of its own): the data
+    // section's CRC catches it, and the records it could be are named.
+    let at = bytes
+        .windows(12)
+        .position(|w| w == b"command_line")
+        .expect("the run record");
+    let mut damaged = bytes.clone();
+    damaged[at + 2] ^= 0x01;
+    let (_, err) = read_bytes(dir.path(), &damaged);
+    let text = err.expect("noticed").to_string();
+    assert!(text.contains("metadata record `ltgad` at byte"), "{text}");
+
+    // A damaged length field: named at the record whose header it is.
+    let first = summary.chunk_indexes[0].chunk_start_offset as usize;
+    let mut damaged = bytes.clone();
+    damaged[first + 8] = 0x7f;
+    let (_, err) = read_bytes(dir.path(), &damaged);
+    let text = err.unwrap().to_string();
+    assert!(
+        text.contains(&format!("chunk record at byte {first} claims")),
+        "{text}"
+    );
+}
+
+#[test]
 fn a_scan_whose_angles_do_not_fit_the_sensor_is_a_bad_message() {
     let dir = tempfile::tempdir().unwrap();
     let (bytes, _) = small_recording(&dir.path().join("full.mcap"));

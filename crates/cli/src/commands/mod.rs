@@ -20,8 +20,31 @@ use crate::cli::{
     Command, ConfigCommand, DatasetCommand, RecordingCommand, SensorCommand, SimCommand,
 };
 
+/// Commands that only read files and print: a reader that stops early (`| head`) ends them
+/// quietly, as it ends `cat` (the default action of SIGPIPE, which Rust's runtime turns off so
+/// that sockets report a closed peer as an error instead; the other commands talk to sensors and
+/// live-view clients and keep it off).
+fn quiet_on_closed_stdout(command: &Command) {
+    let prints_only = matches!(
+        command,
+        Command::Recording(_)
+            | Command::Dataset(DatasetCommand::Info(_))
+            | Command::Config(_)
+            | Command::Eval(_)
+            | Command::Bench(_)
+            | Command::Generate(_)
+    );
+    if prints_only {
+        // SAFETY: setting a signal's disposition to its default has no preconditions.
+        unsafe {
+            libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        }
+    }
+}
+
 /// Runs one parsed command.
 pub fn dispatch(command: Command) -> anyhow::Result<()> {
+    quiet_on_closed_stdout(&command);
     match command {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
