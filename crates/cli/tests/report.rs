@@ -64,7 +64,7 @@ fn num(v: &Value, path: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "the shipped models were trained before the simulated legs moved as feet do (walker: stance share); on this walk they read 37.0 % double support where the labels give 30.0 % (target ±3.5): issue 16, run with --include-ignored"]
+#[ignore = "the shipped models read 37.1 % double support on this walk where the labels give 30.0 % (target ±3.5; the models before them: 37.0 %): issue 16, run with --include-ignored"]
 fn report_json_recovers_the_simulated_gait() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("walk");
@@ -109,9 +109,8 @@ fn report_json_recovers_the_simulated_gait() {
     let s = &walk["summary"];
     let cadence = num(s, "cadence_steps_per_min");
     assert!((cadence - 96.0).abs() <= 2.0, "cadence {cadence}");
-    // The issue's target is 3 percentage points; the shipped models (retrained with the issue-8
-    // recipe) read 30.5 % on this walk (33.2 % on the same seed with oblique walking
-    // directions). Without the class weights undone they read 38.1 % (39.6 %).
+    // The issue's target is 3 percentage points (±3.5 here); the shipped models read 37.1 % on
+    // this walk.
     let ds = num(s, "double_support_pct.mean");
     assert!((ds - 30.0).abs() <= 3.5, "double support {ds}");
     let stride = num(s, "stride_time_s.mean");
