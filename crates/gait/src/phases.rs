@@ -51,6 +51,27 @@ pub struct Run {
 }
 
 impl Run {
+    /// A run of the one frame `frame` (at `time_s`) in `stretch`, its exit not yet seen;
+    /// `open_start` when the frame starts the stretch.
+    fn entered(
+        state: GaitState,
+        frame: usize,
+        time_s: f64,
+        stretch: usize,
+        open_start: bool,
+    ) -> Run {
+        Run {
+            state,
+            first: frame,
+            last: frame,
+            start_s: time_s,
+            end_s: time_s,
+            stretch,
+            open_start,
+            open_end: false,
+        }
+    }
+
     /// Duration from entry to the next entry, s.
     pub fn duration_s(&self) -> f64 {
         self.end_s - self.start_s
@@ -106,32 +127,14 @@ pub fn runs(samples: &[Sample], config: &Config) -> Result<Vec<Run>, GaitError> 
             }
             Some(last) if joined => {
                 last.end_s = s.time_s;
-                out.push(Run {
-                    state,
-                    first: i,
-                    last: i,
-                    start_s: s.time_s,
-                    end_s: s.time_s,
-                    stretch,
-                    open_start: false,
-                    open_end: false,
-                });
+                out.push(Run::entered(state, i, s.time_s, stretch, false));
             }
             _ => {
                 if let Some(last) = out.last_mut() {
                     last.open_end = true;
                     stretch += 1;
                 }
-                out.push(Run {
-                    state,
-                    first: i,
-                    last: i,
-                    start_s: s.time_s,
-                    end_s: s.time_s,
-                    stretch,
-                    open_start: true,
-                    open_end: false,
-                });
+                out.push(Run::entered(state, i, s.time_s, stretch, true));
             }
         }
     }
