@@ -5,13 +5,9 @@
 # runs/loso/loo.json and runs/loso/loo.md; rerunning resumes.
 #
 #   training/scripts/loso.sh [DATA_DIR] [--set overrides...]     (DATA_DIR default ../shared/data/ltgad-real)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-source training/scripts/recipe.sh
-DATA=${1:-../shared/data/ltgad-real}
+source "$(dirname "$0")/recipe.sh"
+DATA=${1:-$DEFAULT_DATA}
 shift || true
-PY=${PY:-.venv/bin/python}
-RUNS=${RUNS:-runs}
-$PY -m ltgad_train train --resume --out "$RUNS/pretrain" --set "${RECIPE[@]}" "${PRETRAIN[@]}"
+pretrain
 $PY -m ltgad_train loo --by subject --resume --out "$RUNS/loso" \
     --set "${RECIPE[@]}" "${STAGED[@]}" data.real="$DATA" init_cnn="$RUNS/pretrain/cnn.pt" "$@"

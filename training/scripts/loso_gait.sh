@@ -7,15 +7,11 @@
 #   (the recipe's own settings apply first: gait_geometry=0 gives the recipe without step-geometry scaling)
 #
 # DATA (default ../shared/data/ltgad-real) and LOSO (default runs/loso) come from the environment.
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-source training/scripts/recipe.sh
+source "$(dirname "$0")/recipe.sh"
 OUT=${1:?usage: loso_gait.sh OUT [overrides...]}
 shift
-DATA=${DATA:-../shared/data/ltgad-real}
+DATA=${DATA:-$DEFAULT_DATA}
 LOSO=${LOSO:-runs/loso}
-PY=${PY:-.venv/bin/python}
-RUNS=${RUNS:-runs}
 for fold in "$LOSO"/s*/; do
   name=$(basename "$fold")
   [ -f "$fold/tracker.pt" ] || { echo "$fold has no finished tracker: run loso.sh first" >&2; exit 1; }

@@ -8,12 +8,9 @@
 #   training/scripts/loso_gait_screen.sh OUT [overrides...]     e.g. runs/screen-ds gait_ds_loss=10
 #
 # DATA (default ../shared/data/ltgad-real) comes from the environment.
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-source training/scripts/recipe.sh
+source "$(dirname "$0")/recipe.sh"
 OUT=${1:?usage: loso_gait_screen.sh OUT [overrides...]}
 shift
-DATA=${DATA:-../shared/data/ltgad-real}
-PY=${PY:-.venv/bin/python}
+DATA=${DATA:-$DEFAULT_DATA}
 $PY -m ltgad_train loo --by subject --resume --out "$OUT" \
     --set "${RECIPE[@]}" "${STAGED[@]}" data.real="$DATA" stages=gait gait_mix=annotated=0.45,synthetic=0.2 "$@"

@@ -6,8 +6,24 @@
 # box, +-5 deg rotations, +-10 % scale, point dropout up to 20 %, the authors' crop on 30 % of the frames, 1 cm
 # quantisation of simulated x, label offset 0.025 m; gait windows with the legs' separation scaled by 0.7-1.3
 # per axis (gait_geometry=0.3). So RECIPE and STAGED add nothing; they stay as the place for a variant.
+# A script's first command, `source "$(dirname "$0")/recipe.sh"`, also sets strict mode and moves to the
+# repository root, where the scripts' paths start.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+
 RECIPE=()
 # 1. synthetic-only CNN pretraining (sees no real recording, so every fold can start from it)
 PRETRAIN=(--preset pretrain)
 # 2. real recordings + synthetic walks, cnn -> tracker -> gait (add data.real=... init_cnn=...)
 STAGED=()
+
+# The real recordings (a script's DATA_DIR or DATA when not given), the interpreter and the folder of the runs
+# (PY and RUNS from the environment).
+DEFAULT_DATA=../shared/data/ltgad-real
+PY=${PY:-.venv/bin/python}
+RUNS=${RUNS:-runs}
+
+# Stage 1 into $RUNS/pretrain (resumes; done once, shared by train_shipped.sh, loso.sh and loo.sh).
+pretrain() {
+  $PY -m ltgad_train train --resume --out "$RUNS/pretrain" --set "${RECIPE[@]}" "${PRETRAIN[@]}"
+}

@@ -7,15 +7,11 @@
 # all seven real recordings plus synthetic walks starting from it (runs/final), ONNX export with a parity
 # check, evaluation on the real recordings and on a held-out synthetic set. Logs and checkpoints go to runs/
 # (git-ignored); rerunning resumes finished or interrupted stages. MODELS=dir exports elsewhere.
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-source training/scripts/recipe.sh
-DATA=${1:-../shared/data/ltgad-real}
-PY=${PY:-.venv/bin/python}
-RUNS=${RUNS:-runs}
+source "$(dirname "$0")/recipe.sh"
+DATA=${1:-$DEFAULT_DATA}
 MODELS=${MODELS:-models}
 
-$PY -m ltgad_train train --resume --out "$RUNS/pretrain" --set "${RECIPE[@]}" "${PRETRAIN[@]}"
+pretrain
 $PY -m ltgad_train train --resume --out "$RUNS/final" \
     --set "${RECIPE[@]}" "${STAGED[@]}" data.real="$DATA" init_cnn="$RUNS/pretrain/cnn.pt"
 $PY -m ltgad_train evaluate --torch "$RUNS/final/model.pt" --data "$DATA" --per-recording \
