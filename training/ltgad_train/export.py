@@ -66,18 +66,14 @@ def strip_provenance(model: onnx.ModelProto) -> onnx.ModelProto:
     Names, operators, attributes and initialisers (the weights) are untouched, so the graph computes exactly
     what it computed before."""
 
+    def clear(*protos: Any) -> None:
+        for p in protos:
+            p.ClearField("doc_string")
+            del p.metadata_props[:]
+
     def graph(g: onnx.GraphProto) -> None:
-        g.ClearField("doc_string")
-        del g.metadata_props[:]
-        for v in [*g.input, *g.output, *g.value_info]:
-            v.ClearField("doc_string")
-            del v.metadata_props[:]
-        for t in g.initializer:
-            t.ClearField("doc_string")
-            del t.metadata_props[:]
+        clear(g, *g.input, *g.output, *g.value_info, *g.initializer, *g.node)
         for n in g.node:
-            n.ClearField("doc_string")
-            del n.metadata_props[:]
             for a in n.attribute:
                 a.ClearField("doc_string")
                 if a.HasField("g"):
@@ -85,15 +81,10 @@ def strip_provenance(model: onnx.ModelProto) -> onnx.ModelProto:
                 for sub in a.graphs:
                     graph(sub)
 
-    model.ClearField("doc_string")
-    del model.metadata_props[:]
+    clear(model)
     graph(model.graph)
     for f in model.functions:
-        f.ClearField("doc_string")
-        del f.metadata_props[:]
-        for n in f.node:
-            n.ClearField("doc_string")
-            del n.metadata_props[:]
+        clear(f, *f.node)
     return model
 
 
