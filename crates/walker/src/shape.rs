@@ -235,6 +235,11 @@ mod tests {
 
     const O: [f64; 2] = [0.0, 0.0];
 
+    /// An ellipse about `c` with semi-axis `a` along the direction (`cos`, `sin`) and `b` across.
+    fn ellipse(c: [f64; 2], (cos, sin): (f64, f64), a: f64, b: f64) -> Shape {
+        Shape::Ellipse { c, cos, sin, a, b }
+    }
+
     #[test]
     fn circle_hits_front_surface_with_incidence() {
         let s = Shape::Circle {
@@ -257,13 +262,7 @@ mod tests {
     fn ellipse_and_polar_agree_with_the_circle_when_round() {
         let c = [0.1, 0.7];
         let circle = Shape::Circle { c, r: 0.06 };
-        let ellipse = Shape::Ellipse {
-            c,
-            cos: 0.6,
-            sin: 0.8,
-            a: 0.06,
-            b: 0.06,
-        };
+        let ellipse = ellipse(c, (0.6, 0.8), 0.06, 0.06);
         let polar = Shape::Polar {
             c,
             cos: 0.6,
@@ -295,21 +294,9 @@ mod tests {
     #[test]
     fn ellipse_axes_and_irregular_outline() {
         // Semi-axis a = 0.08 along x, b = 0.05 along y: the beam along y meets y = 1 − 0.05.
-        let e = Shape::Ellipse {
-            c: [0.0, 1.0],
-            cos: 1.0,
-            sin: 0.0,
-            a: 0.08,
-            b: 0.05,
-        };
+        let e = ellipse([0.0, 1.0], (1.0, 0.0), 0.08, 0.05);
         assert!((e.intersect(O, [0.0, 1.0]).unwrap().t - 0.95).abs() < 1e-12);
-        let turned = Shape::Ellipse {
-            c: [0.0, 1.0],
-            cos: 0.0,
-            sin: 1.0,
-            a: 0.08,
-            b: 0.05,
-        };
+        let turned = ellipse([0.0, 1.0], (0.0, 1.0), 0.08, 0.05);
         assert!((turned.intersect(O, [0.0, 1.0]).unwrap().t - 0.92).abs() < 1e-12);
         // A k = 2 harmonic of +10 %: radius 0.055 at α = 0, π and 0.045 at ±π/2.
         let mut h = [[0.0; 2]; 4];
