@@ -271,6 +271,21 @@ struct Color {
     a: f64,
 }
 
+impl Color {
+    const fn rgba(r: f64, g: f64, b: f64, a: f64) -> Color {
+        Color { r, g, b, a }
+    }
+}
+
+/// The right leg's colour.
+const RED: Color = Color::rgba(0.9, 0.2, 0.2, 1.0);
+/// The left leg's colour.
+const BLUE: Color = Color::rgba(0.2, 0.4, 0.95, 1.0);
+/// An occluded leg's colour, whatever its side.
+const OCCLUDED_GREY: Color = Color::rgba(0.6, 0.6, 0.6, 0.5);
+/// The gait label's colour.
+const WHITE: Color = Color::rgba(1.0, 1.0, 1.0, 1.0);
+
 #[derive(Serialize)]
 struct Sphere {
     pose: Pose,
@@ -296,6 +311,20 @@ struct Text {
     scale_invariant: bool,
     color: Color,
     text: String,
+}
+
+impl Text {
+    /// A label facing the viewer at a fixed size on screen, [`LABEL_HEIGHT`] above (`x`, `y`).
+    fn label(x: f64, y: f64, font_size: f64, color: Color, text: String) -> Text {
+        Text {
+            pose: Pose::at(x, y, LABEL_HEIGHT, 0.0),
+            billboard: true,
+            font_size,
+            scale_invariant: true,
+            color,
+            text,
+        }
+    }
 }
 
 /// A `foxglove.SceneEntity`, with every array of the schema present (viewers index them).
@@ -353,12 +382,7 @@ impl LegScene {
         };
         let leg = |id: &'static str, leg: &Leg, base: Color| {
             let color = if leg.occluded {
-                Color {
-                    r: 0.6,
-                    g: 0.6,
-                    b: 0.6,
-                    a: 0.5,
-                }
+                OCCLUDED_GREY
             } else {
                 Color {
                     a: round_to(0.3 + 0.7 * f64::from(leg.confidence.clamp(0.0, 1.0)), 10.0),
@@ -385,47 +409,21 @@ impl LegScene {
             };
             let state = if leg.occluded { " (occluded)" } else { "" };
             let confidence = round_to(f64::from(leg.confidence.clamp(0.0, 1.0)), 10.0);
-            let text = Text {
-                pose: Pose::at(leg.x, leg.y, LABEL_HEIGHT, 0.0),
-                billboard: true,
-                font_size: 14.0,
-                scale_invariant: true,
+            let text = Text::label(
+                leg.x,
+                leg.y,
+                14.0,
                 color,
-                text: format!("{id} {confidence:.1}{state}"),
-            };
+                format!("{id} {confidence:.1}{state}"),
+            );
             entity(id, vec![arrow], vec![sphere], vec![text])
         };
-        let white = Color {
-            r: 1.0,
-            g: 1.0,
-            b: 1.0,
-            a: 1.0,
-        };
-        let gait = Text {
-            pose: Pose::at(0.0, 0.0, LABEL_HEIGHT, 0.0),
-            billboard: true,
-            font_size: 16.0,
-            scale_invariant: true,
-            color: white,
-            text: p.gait.phase.name().to_string(),
-        };
-        let red = Color {
-            r: 0.9,
-            g: 0.2,
-            b: 0.2,
-            a: 1.0,
-        };
-        let blue = Color {
-            r: 0.2,
-            g: 0.4,
-            b: 0.95,
-            a: 1.0,
-        };
+        let gait = Text::label(0.0, 0.0, 16.0, WHITE, p.gait.phase.name().to_string());
         LegScene {
             deletions: [],
             entities: [
-                leg("right", &p.legs.right, red),
-                leg("left", &p.legs.left, blue),
+                leg("right", &p.legs.right, RED),
+                leg("left", &p.legs.left, BLUE),
                 entity("gait", vec![], vec![], vec![gait]),
             ],
         }
