@@ -8,16 +8,55 @@ use geom::{
     mirror_centres, GaitState, LabelGrid, LegCentres, PixelShift, GRID_CELLS, GRID_VALUES,
     MIRRORED_LEG_SLOTS, RASTER_SIZE, THESIS_SHIFTS, VALUES_PER_CELL,
 };
-use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::ndarray::IntoDimension;
+use numpy::{Element, PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
+use std::borrow::Cow;
 
 type BoxArg = Option<(f64, f64, f64, f64)>;
 
-fn centres_of(values: &[f64], frame: usize) -> LegCentres {
+/// Row `frame` of values `(F, 4)`.
+fn four_of(values: &[f64], frame: usize) -> [f64; 4] {
     let v = &values[frame * 4..frame * 4 + 4];
-    LegCentres::from_array([v[0], v[1], v[2], v[3]])
+    [v[0], v[1], v[2], v[3]]
+}
+
+fn centres_of(values: &[f64], frame: usize) -> LegCentres {
+    LegCentres::from_array(four_of(values, frame))
+}
+
+/// The frames of an array `name` of shape `(F, 4)` (centres or cell units) and its values.
+fn fours<'a>(name: &str, array: &'a Floats<'_>) -> PyResult<(usize, Cow<'a, [f64]>)> {
+    let frames = frames_with_trailing(name, &array.shape(), &[4])?;
+    Ok((frames, array.values()))
+}
+
+/// `values` as an array of `shape`.
+fn shaped<T: Element, D: IntoDimension>(
+    py: Python<'_>,
+    values: Vec<T>,
+    shape: D,
+) -> PyResult<Bound<'_, PyAny>> {
+    Ok(PyArray1::from_vec(py, values).reshape(shape)?.into_any())
+}
+
+/// Points `(F, P, 2)` as `[x, y]` pairs.
+fn xy_pairs(points: &Floats<'_>) -> Vec<[f64; 2]> {
+    points
+        .values()
+        .chunks_exact(2)
+        .map(|p| [p[0], p[1]])
+        .collect()
+}
+
+/// Frame `f`'s shift of per-frame `rows` and `cols`.
+fn shift_at(rows: &[i32], cols: &[i32], f: usize) -> PixelShift {
+    PixelShift {
+        rows: rows[f],
+        cols: cols[f],
+    }
 }
 
 fn grid_of(bbox: BoxArg) -> PyResult<LabelGrid> {
@@ -84,9 +123,7 @@ fn rasterize<'py>(
         FloatSlice::F64(v) => rasterize_frames(&raster, v, per_frame, &mut image),
         FloatSlice::F32(v) => rasterize_frames(&raster, v, per_frame, &mut image),
     });
-    Ok(PyArray1::from_vec(py, image)
-        .reshape([frames, size, size])?
-        .into_any())
+    shaped(py, image, [frames, size, size])
 }
 
 /// Target grids `float32 (F, 294)` of centres `(F, 4)` = (x_right, y_right, x_left, y_left).
@@ -97,9 +134,8 @@ fn encode_labels<'py>(
     centers: Floats<'py>,
     r#box: BoxArg,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    let (frames, values) = fours("centers", &centers)?;
     let grid = grid_of(r#box)?;
-    let values = centers.values();
     let out = py.detach(|| {
         let mut out = vec![0f32; frames * GRID_VALUES];
         for (f, row) in out.chunks_exact_mut(GRID_VALUES).enumerate() {
@@ -109,9 +145,7 @@ fn encode_labels<'py>(
         Ok(out)
     });
     let out = out.map_err(|(f, e)| label_error(f, e))?;
-    Ok(PyArray1::from_vec(py, out)
-        .reshape([frames, GRID_VALUES])?
-        .into_any())
+    shaped(py, out, [frames, GRID_VALUES])
 }
 
 /// Decodes grids `(F, 294)` or `(F, 7, 7, 6)` to (centres float64 (F, 4), confidences float32 (F, 2)).
@@ -145,9 +179,24 @@ fn decode_labels<'py>(
         }
         (centres, confidence)
     });
-    let c = PyArray1::from_vec(py, centres).reshape([frames, 4])?;
-    let k = PyArray1::from_vec(py, confidence).reshape([frames, 2])?;
-    PyTuple::new(py, [c.into_any(), k.into_any()])
+    let centres = shaped(py, centres, [frames, 4])?;
+    PyTuple::new(py, [centres, shaped(py, confidence, [frames, 2])?])
+}
+
+/// Each row of an array `name` of shape `(F, 4)` mapped by `f` in the label grid of `bbox`.
+fn grid_map<'py>(
+    py: Python<'py>,
+    name: &str,
+    array: &Floats<'py>,
+    bbox: BoxArg,
+    f: impl Fn(&LabelGrid, [f64; 4]) -> [f64; 4],
+) -> PyResult<Bound<'py, PyAny>> {
+    let (frames, values) = fours(name, array)?;
+    let grid = grid_of(bbox)?;
+    let out = (0..frames)
+        .flat_map(|i| f(&grid, four_of(&values, i)))
+        .collect();
+    shaped(py, out, [frames, 4])
 }
 
 /// Centres `(F, 4)` in fractional cell units (row_right, col_right, row_left, col_left).
@@ -158,13 +207,9 @@ fn centers_to_cells<'py>(
     centers: Floats<'py>,
     r#box: BoxArg,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
-    let grid = grid_of(r#box)?;
-    let values = centers.values();
-    let out: Vec<f64> = (0..frames)
-        .flat_map(|f| grid.to_cells(&centres_of(&values, f)))
-        .collect();
-    Ok(PyArray1::from_vec(py, out).reshape([frames, 4])?.into_any())
+    grid_map(py, "centers", &centers, r#box, |grid, c| {
+        grid.to_cells(&LegCentres::from_array(c))
+    })
 }
 
 /// Inverse of `centers_to_cells`: metres `(F, 4)` from cell units `(F, 4)`.
@@ -175,16 +220,9 @@ fn cells_to_centers<'py>(
     cells: Floats<'py>,
     r#box: BoxArg,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let frames = frames_with_trailing("cells", &cells.shape(), &[4])?;
-    let grid = grid_of(r#box)?;
-    let v = cells.values();
-    let out: Vec<f64> = (0..frames)
-        .flat_map(|f| {
-            let c = &v[f * 4..f * 4 + 4];
-            grid.from_cells([c[0], c[1], c[2], c[3]]).to_array()
-        })
-        .collect();
-    Ok(PyArray1::from_vec(py, out).reshape([frames, 4])?.into_any())
+    grid_map(py, "cells", &cells, r#box, |grid, c| {
+        grid.from_cells(c).to_array()
+    })
 }
 
 fn check_centres_frames(frames: usize, centers: &Floats<'_>) -> PyResult<()> {
@@ -209,11 +247,7 @@ fn mirror<'py>(
     let shape = points.shape();
     let (frames, _) = point_frames("points", &shape)?;
     check_centres_frames(frames, &centers)?;
-    let mut pts: Vec<[f64; 2]> = points
-        .values()
-        .chunks_exact(2)
-        .map(|p| [p[0], p[1]])
-        .collect();
+    let mut pts = xy_pairs(&points);
     geom::mirror_points(&mut pts);
     let cv = centers.values();
     let cen: Vec<f64> = (0..frames)
@@ -262,18 +296,11 @@ fn shift<'py>(
     check_centres_frames(frames, &centers)?;
     let (rows, cols) = (shifts("rows", rows, frames)?, shifts("cols", cols, frames)?);
     let raster = raster(r#box, size)?;
-    let mut pts: Vec<[f64; 2]> = points
-        .values()
-        .chunks_exact(2)
-        .map(|p| [p[0], p[1]])
-        .collect();
+    let mut pts = xy_pairs(&points);
     let cv = centers.values();
     let mut cen = Vec::with_capacity(frames * 4);
     for f in 0..frames {
-        let s = PixelShift {
-            rows: rows[f],
-            cols: cols[f],
-        };
+        let s = shift_at(&rows, &cols, f);
         s.apply_points(&raster, &mut pts[f * per_frame..(f + 1) * per_frame]);
         cen.extend(s.apply_centres(&raster, &centres_of(&cv, f)).to_array());
     }
@@ -297,18 +324,11 @@ fn shift_keeps_inside<'py>(
     size: usize,
     margin: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let frames = frames_with_trailing("centers", &centers.shape(), &[4])?;
+    let (frames, cv) = fours("centers", &centers)?;
     let (rows, cols) = (shifts("rows", rows, frames)?, shifts("cols", cols, frames)?);
     let raster = raster(r#box, size)?;
-    let cv = centers.values();
     let ok: Vec<bool> = (0..frames)
-        .map(|f| {
-            PixelShift {
-                rows: rows[f],
-                cols: cols[f],
-            }
-            .keeps_inside(&raster, &centres_of(&cv, f), margin)
-        })
+        .map(|f| shift_at(&rows, &cols, f).keeps_inside(&raster, &centres_of(&cv, f), margin))
         .collect();
     Ok(PyArray1::from_vec(py, ok).into_any())
 }
