@@ -93,7 +93,7 @@ pub fn compare(
         reference: Reference::Annotations,
         codes: &codes,
         centres: rec.centers(),
-        name: &rec.name,
+        name: rec.name(),
     };
     compare_with(labels, frames, probabilities, settings, base)
 }

@@ -35,15 +35,8 @@ impl Segment {
 /// rules), so whatever holds a `Recording` can write it and read it back unchanged.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Recording {
-    /// Folder name or a caller-chosen label.
-    pub name: String,
-    points: Vec<[f32; 2]>,
-    frame_starts: Vec<usize>,
-    centers: Vec<[f32; 4]>,
-    gait: Option<Vec<u8>>,
-    segments: Vec<Segment>,
-    gait_segments: Vec<Segment>,
-    period_ms: Option<f64>,
+    /// The fields, consistent.
+    parts: RecordingParts,
 }
 
 /// The fields of a [`Recording`], unchecked: build one with [`Recording::from_parts`], take one
@@ -72,9 +65,11 @@ impl Recording {
     /// An empty recording (no frames) called `name`; add frames with [`Recording::push_frame`].
     pub fn new(name: impl Into<String>) -> Recording {
         Recording {
-            name: name.into(),
-            frame_starts: vec![0],
-            ..Recording::default()
+            parts: RecordingParts {
+                name: name.into(),
+                frame_starts: vec![0],
+                ..RecordingParts::default()
+            },
         }
     }
 
@@ -84,79 +79,61 @@ impl Recording {
     /// segments without gait codes. No offsets at all (and no points) count as zero frames.
     /// The error names the field and the frame or range at fault.
     pub fn from_parts(parts: RecordingParts) -> Result<Recording, ErrorKind> {
-        let RecordingParts {
-            name,
-            points,
-            frame_starts,
-            centers,
-            gait,
-            segments,
-            gait_segments,
-            period_ms,
-        } = parts;
-        let recording = Recording {
-            name,
-            points,
-            frame_starts,
-            centers,
-            gait,
-            segments,
-            gait_segments,
-            period_ms,
-        };
+        let recording = Recording { parts };
         recording.validate()?;
         Ok(recording)
     }
 
     /// The fields, to change and check again with [`Recording::from_parts`].
     pub fn into_parts(self) -> RecordingParts {
-        RecordingParts {
-            name: self.name,
-            points: self.points,
-            frame_starts: self.frame_starts,
-            centers: self.centers,
-            gait: self.gait,
-            segments: self.segments,
-            gait_segments: self.gait_segments,
-            period_ms: self.period_ms,
-        }
+        self.parts
+    }
+
+    /// Folder name or a caller-chosen label.
+    pub fn name(&self) -> &str {
+        &self.parts.name
+    }
+
+    /// Renames the recording (any label is valid).
+    pub fn set_name(&mut self, name: impl Into<String>) {
+        self.parts.name = name.into();
     }
 
     /// All points of all frames back to back, `[x, y]` metres.
     pub fn points(&self) -> &[[f32; 2]] {
-        &self.points
+        &self.parts.points
     }
 
     /// `frames + 1` offsets into [`Recording::points`] (empty for `Recording::default()`).
     pub fn frame_starts(&self) -> &[usize] {
-        &self.frame_starts
+        &self.parts.frame_starts
     }
 
     /// Per frame `x_right, y_right, x_left, y_left` metres; all zero where unlabelled.
     pub fn centers(&self) -> &[[f32; 4]] {
-        &self.centers
+        &self.parts.centers
     }
 
     /// Per-frame gait code 0-4 (0 unlabelled); `None` when the recording has no gait codes.
     pub fn gait(&self) -> Option<&[u8]> {
-        self.gait.as_deref()
+        self.parts.gait.as_deref()
     }
 
     /// Tracking segments (valid.txt): each is a discontinuity for recurrent state.
     pub fn segments(&self) -> &[Segment] {
-        &self.segments
+        &self.parts.segments
     }
 
     /// Segments whose gait labels are usable (gait_valid.txt).
     pub fn gait_segments(&self) -> &[Segment] {
-        &self.gait_segments
+        &self.parts.gait_segments
     }
 
     /// Replaces the tracking segments; refused (and nothing changed) unless they lie inside the
     /// recording, ascending and disjoint.
     pub fn set_segments(&mut self, segments: Vec<Segment>) -> Result<(), ErrorKind> {
         check_list("segments", &segments, self.frames())?;
-        self.segments = segments;
+        self.parts.segments = segments;
         Ok(())
     }
 
@@ -165,8 +142,8 @@ impl Recording {
     pub fn set_gait(&mut self, codes: Vec<u8>, segments: Vec<Segment>) -> Result<(), ErrorKind> {
         check_gait(&codes, self.frames())?;
         check_list("gait_segments", &segments, self.frames())?;
-        self.gait = Some(codes);
-        self.gait_segments = segments;
+        self.parts.gait = Some(codes);
+        self.parts.gait_segments = segments;
         Ok(())
     }
 
@@ -175,7 +152,7 @@ impl Recording {
     pub fn set_frame_centers(&mut self, frame: usize, centers: [f32; 4]) -> Result<(), ErrorKind> {
         check_centers(frame, &centers)?;
         let frames = self.frames();
-        let row = self.centers.get_mut(frame).ok_or_else(|| {
+        let row = self.parts.centers.get_mut(frame).ok_or_else(|| {
             ErrorKind::Inconsistent(format!("centers: no frame {frame} in {frames} frames"))
         })?;
         *row = centers;
@@ -184,41 +161,42 @@ impl Recording {
 
     /// Time between frames, ms, when the recording says (period.txt); `None` otherwise.
     pub fn period_ms(&self) -> Option<f64> {
-        self.period_ms
+        self.parts.period_ms
     }
 
     /// Sets (or, with `None`, removes) the time between frames; refused (and nothing changed)
     /// unless it is a positive finite number of milliseconds.
     pub fn set_period_ms(&mut self, period_ms: Option<f64>) -> Result<(), ErrorKind> {
         check_period(period_ms)?;
-        self.period_ms = period_ms;
+        self.parts.period_ms = period_ms;
         Ok(())
     }
 
     /// Removes the gait codes and gait segments.
     pub fn clear_gait(&mut self) {
-        self.gait = None;
-        self.gait_segments.clear();
+        self.parts.gait = None;
+        self.parts.gait_segments.clear();
     }
 
     /// Number of frames.
     pub fn frames(&self) -> usize {
-        self.frame_starts.len().saturating_sub(1)
+        self.parts.frame_starts.len().saturating_sub(1)
     }
 
     /// The points of frame `i`. Panics if `i >= self.frames()`.
     pub fn frame_points(&self, i: usize) -> &[[f32; 2]] {
-        &self.points[self.frame_starts[i]..self.frame_starts[i + 1]]
+        &self.parts.points[self.parts.frame_starts[i]..self.parts.frame_starts[i + 1]]
     }
 
     /// Whether frame `i` has at least one laser point. Panics if `i >= self.frames()`.
     pub fn has_points(&self, i: usize) -> bool {
-        self.frame_starts[i + 1] > self.frame_starts[i]
+        self.parts.frame_starts[i + 1] > self.parts.frame_starts[i]
     }
 
     /// The largest number of points in one frame (the padded width of laserpoints.csv).
     pub fn max_points(&self) -> usize {
-        self.frame_starts
+        self.parts
+            .frame_starts
             .windows(2)
             .map(|w| w[1].saturating_sub(w[0]))
             .max()
@@ -228,15 +206,18 @@ impl Recording {
     /// The gait state of frame `i`; `None` if unlabelled or the recording has no gait codes.
     /// Panics if `i` is past the end of [`Recording::gait`].
     pub fn gait_state(&self, i: usize) -> Option<GaitState> {
-        self.gait.as_ref().and_then(|g| GaitState::from_code(g[i]))
+        self.parts
+            .gait
+            .as_ref()
+            .and_then(|g| GaitState::from_code(g[i]))
     }
 
     /// Per frame, the gait code if the frame lies inside a gait segment (gait_valid.txt), else 0:
     /// the labels an evaluation may use.
     pub fn usable_gait_codes(&self) -> Vec<u8> {
         let mut codes = vec![0u8; self.frames()];
-        if let Some(gait) = &self.gait {
-            for s in &self.gait_segments {
+        if let Some(gait) = &self.parts.gait {
+            for s in &self.parts.gait_segments {
                 codes[s.start..=s.end].copy_from_slice(&gait[s.start..=s.end]);
             }
         }
@@ -253,25 +234,25 @@ impl Recording {
     ) -> Result<(), ErrorKind> {
         let frame = self.frames();
         check_centers(frame, &centers)?;
-        if self.frame_starts.is_empty() {
-            self.frame_starts.push(self.points.len());
+        if self.parts.frame_starts.is_empty() {
+            self.parts.frame_starts.push(self.parts.points.len());
         }
-        let before = self.points.len();
+        let before = self.parts.points.len();
         let real = points
             .into_iter()
             .filter(|&[x, y]| !is_no_point(f64::from(x), f64::from(y)));
-        self.points.extend(real);
-        if let Some([x, y]) = self.points[before..]
+        self.parts.points.extend(real);
+        if let Some([x, y]) = self.parts.points[before..]
             .iter()
             .find(|p| !p[0].is_finite() || !p[1].is_finite())
         {
             let err = point_error(frame, *x, *y);
-            self.points.truncate(before);
+            self.parts.points.truncate(before);
             return Err(err);
         }
-        self.frame_starts.push(self.points.len());
-        self.centers.push(centers);
-        if let Some(gait) = &mut self.gait {
+        self.parts.frame_starts.push(self.parts.points.len());
+        self.parts.centers.push(centers);
+        if let Some(gait) = &mut self.parts.gait {
             gait.push(0);
         }
         Ok(())
@@ -281,12 +262,13 @@ impl Recording {
     /// callers that want to assert it.
     pub fn validate(&self) -> Result<(), ErrorKind> {
         let bad = |what: String| Err(ErrorKind::Inconsistent(what));
-        let starts = &self.frame_starts;
-        let empty = starts.is_empty() && self.points.is_empty();
-        if !empty && (starts.first() != Some(&0) || starts.last() != Some(&self.points.len())) {
+        let starts = &self.parts.frame_starts;
+        let empty = starts.is_empty() && self.parts.points.is_empty();
+        if !empty && (starts.first() != Some(&0) || starts.last() != Some(&self.parts.points.len()))
+        {
             return bad(format!(
                 "frame_starts must run from 0 to points.len() = {}",
-                self.points.len()
+                self.parts.points.len()
             ));
         }
         if let Some(i) = starts.windows(2).position(|w| w[1] < w[0]) {
@@ -302,25 +284,25 @@ impl Recording {
                 return Err(point_error(i, *x, *y));
             }
         }
-        if self.centers.len() != frames {
+        if self.parts.centers.len() != frames {
             return bad(format!(
                 "centers: {} centre rows for {frames} frames",
-                self.centers.len()
+                self.parts.centers.len()
             ));
         }
-        for (i, c) in self.centers.iter().enumerate() {
+        for (i, c) in self.parts.centers.iter().enumerate() {
             check_centers(i, c)?;
         }
-        check_period(self.period_ms)?;
-        match &self.gait {
+        check_period(self.parts.period_ms)?;
+        match &self.parts.gait {
             Some(gait) => check_gait(gait, frames)?,
-            None if !self.gait_segments.is_empty() => {
+            None if !self.parts.gait_segments.is_empty() => {
                 return bad("gait_segments without gait codes".into())
             }
             None => {}
         }
-        check_list("segments", &self.segments, frames)?;
-        check_list("gait_segments", &self.gait_segments, frames)
+        check_list("segments", &self.parts.segments, frames)?;
+        check_list("gait_segments", &self.parts.gait_segments, frames)
     }
 }
 

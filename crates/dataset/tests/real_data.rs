@@ -37,7 +37,10 @@ fn totals_match_the_published_counts() {
         .map(|(_, _, s)| format!("{:.1}", 100.0 * s.unwrap()))
         .collect();
     assert_eq!(shares, ["19.0", "32.1", "18.1", "30.7"]);
-    let p11_3 = recordings.iter().position(|r| r.name == "p11_3.a").unwrap();
+    let p11_3 = recordings
+        .iter()
+        .position(|r| r.name() == "p11_3.a")
+        .unwrap();
     assert!(
         recordings[p11_3].gait().is_none(),
         "p11_3.a has no gait_states.csv"
@@ -60,19 +63,19 @@ fn walker_frame_conventions_hold() {
                 assert!(
                     rec.centers()[i] != [0.0; 4],
                     "{} frame {i}: tracking frame without centres",
-                    rec.name
+                    rec.name()
                 );
                 assert!(
                     xr < xl,
                     "{} frame {i}: right leg not right of the left leg",
-                    rec.name
+                    rec.name()
                 );
                 right_negative += usize::from(xr < 0.0);
             } else {
                 assert!(
                     !rec.has_points(i),
                     "{} frame {i}: points outside valid.txt",
-                    rec.name
+                    rec.name()
                 );
             }
             if in_segments(rec.gait_segments(), i) && rec.gait_state(i).is_some() {
@@ -101,10 +104,10 @@ fn real_recordings_round_trip() {
     let recordings = real_recordings();
     let dir = tempfile::tempdir().unwrap();
     for rec in &recordings {
-        let folder = dir.path().join(&rec.name);
+        let folder = dir.path().join(rec.name());
         write_recording(&folder, rec).unwrap();
         let back = read_recording(&folder).unwrap();
-        assert_eq!(&back, rec, "{}", rec.name);
+        assert_eq!(&back, rec, "{}", rec.name());
         let bits = |r: &Recording| {
             r.points()
                 .iter()
@@ -112,6 +115,6 @@ fn real_recordings_round_trip() {
                 .map(|v| v.to_bits())
                 .collect::<Vec<_>>()
         };
-        assert_eq!(bits(&back), bits(rec), "{}", rec.name);
+        assert_eq!(bits(&back), bits(rec), "{}", rec.name());
     }
 }

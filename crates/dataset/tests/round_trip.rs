@@ -80,7 +80,7 @@ fn write_then_read_is_identical() {
     let folder = dir.path().join("generated");
     write_recording(&folder, &rec).unwrap();
     let back = read_recording(&folder).unwrap();
-    assert_eq!(back.name, "generated");
+    assert_eq!(back.name(), "generated");
     assert_eq!(bits(back.points()), bits(rec.points()), "points differ");
     assert_eq!(back.frame_starts(), rec.frame_starts());
     assert_eq!(bits(back.centers()), bits(rec.centers()), "centres differ");
@@ -125,12 +125,12 @@ fn empty_frames_and_no_gait() {
         (back.frames(), back.gait(), back.segments().len()),
         (3, None, 0)
     );
-    assert_eq!(renamed(back, &rec.name), rec);
+    assert_eq!(renamed(back, rec.name()), rec);
 }
 
 /// `rec` called `name` (the reader names a recording after its folder).
 fn renamed(mut rec: Recording, name: &str) -> Recording {
-    rec.name = name.to_string();
+    rec.set_name(name);
     rec
 }
 
@@ -276,7 +276,7 @@ fn headers_crlf_and_trailing_empty_lines() {
         .unwrap();
     }
     let got = read_recording(fancy.path()).unwrap();
-    assert_eq!(renamed(got, &want.name), want);
+    assert_eq!(renamed(got, want.name()), want);
 }
 
 #[test]

@@ -78,7 +78,7 @@ impl Recording {
     /// Folder name or label.
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name
+        self.inner.name()
     }
 
     /// Points float32 (F, P, 2), P the largest point count of any frame, padded with NaN.
@@ -165,7 +165,7 @@ impl Recording {
     fn __repr__(&self) -> String {
         format!(
             "Recording(name={:?}, frames={}, points={}, segments={}, gait={})",
-            self.inner.name,
+            self.inner.name(),
             self.inner.frames(),
             self.inner.points().len(),
             self.inner.segments().len(),

@@ -30,7 +30,7 @@ pub fn run(args: Args) -> Result<()> {
     for dir in dirs {
         let recording = read_recording(&dir)?;
         rows.push((
-            recording.name.clone(),
+            recording.name().to_string(),
             dir,
             recording.gait().is_some(),
             Summary::of(&recording),
