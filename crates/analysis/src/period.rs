@@ -49,8 +49,8 @@ impl FramePeriod {
 
     /// A period given by the user; refused unless positive and finite (`what` names the option).
     pub fn given(ms: f64, what: &str) -> anyhow::Result<FramePeriod> {
-        if !(ms.is_finite() && ms > 0.0) {
-            anyhow::bail!("{what} {ms}: expected a positive number of milliseconds");
+        if !dataset::files::is_plausible_period(ms) {
+            anyhow::bail!("{what} {ms:e}: expected milliseconds from 1 to 10000");
         }
         Ok(FramePeriod {
             ms,

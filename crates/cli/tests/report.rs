@@ -176,7 +176,7 @@ fn report_explains_bad_use() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("/nonexistent/ltgad"), "{e}");
 
-    for bad in ["0", "-25", "nan", "inf", "1e400", "abc"] {
+    for bad in ["0", "-25", "nan", "inf", "1e400", "1e308", "0.5", "abc"] {
         let flag = format!("--period-ms={bad}");
         let out = ltgad(&["report", "--json", &flag, "--data", "."]);
         let e = common::failed(&out, 2);

@@ -15,3 +15,12 @@ pub const GAIT_VALID: &str = "gait_valid.txt";
 /// finite number (e.g. `28`, `25.0`). Written by `ltgad dataset generate` and `ltgad export`; the
 /// original LTGAD recordings have none (they are 40 Hz, 25 ms, which readers then assume and say).
 pub const PERIOD: &str = "period.txt";
+
+/// The frame periods a recording may have, ms: from 1 ms (a 1 kHz sensor) to 10 s. Outside this a
+/// number is a typo or damage (`1e308` ms would make every duration infinite).
+pub const PERIOD_RANGE_MS: std::ops::RangeInclusive<f64> = 1.0..=10_000.0;
+
+/// Whether `ms` is a frame period a recording may have ([`PERIOD_RANGE_MS`]; NaN is not).
+pub fn is_plausible_period(ms: f64) -> bool {
+    PERIOD_RANGE_MS.contains(&ms)
+}

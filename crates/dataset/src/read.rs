@@ -88,7 +88,7 @@ pub fn read_recording(dir: impl AsRef<Path>) -> Result<Recording, DatasetError> 
     .map_err(|kind| DatasetError::new(dir, None, kind))
 }
 
-/// Reads period.txt (optional): one positive finite number of milliseconds, after an optional
+/// Reads period.txt (optional): one number of milliseconds in `PERIOD_RANGE_MS`, after an optional
 /// header line; `None` when the file does not exist.
 fn read_period(path: &Path) -> Result<Option<f64>, DatasetError> {
     let text = match std::fs::read_to_string(path) {
@@ -103,7 +103,11 @@ fn read_period(path: &Path) -> Result<Option<f64>, DatasetError> {
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty())
         .collect();
-    let parse = |l: &str| l.parse::<f64>().ok().filter(|v| v.is_finite() && *v > 0.0);
+    let parse = |l: &str| {
+        l.parse::<f64>()
+            .ok()
+            .filter(|&v| crate::files::is_plausible_period(v))
+    };
     let (line, value) = match lines.as_slice() {
         [(n, l)] => (*n, parse(l)),
         // A header line, then the number.
@@ -111,7 +115,7 @@ fn read_period(path: &Path) -> Result<Option<f64>, DatasetError> {
         [.., (n, _)] => (*n, None),
         [] => (1, None),
     };
-    let expected = "the time between frames in milliseconds, one positive number";
+    let expected = "the time between frames in milliseconds, one number from 1 to 10000";
     match value {
         Some(ms) => Ok(Some(ms)),
         None => Err(DatasetError::at(

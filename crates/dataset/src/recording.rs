@@ -165,7 +165,7 @@ impl Recording {
     }
 
     /// Sets (or, with `None`, removes) the time between frames; refused (and nothing changed)
-    /// unless it is a positive finite number of milliseconds.
+    /// unless it is a number of milliseconds in [`crate::files::PERIOD_RANGE_MS`].
     pub fn set_period_ms(&mut self, period_ms: Option<f64>) -> Result<(), ErrorKind> {
         check_period(period_ms)?;
         self.parts.period_ms = period_ms;
@@ -307,12 +307,12 @@ impl Recording {
 }
 
 /// A point that a recording cannot hold.
-/// A frame period must be a positive finite number of milliseconds.
+/// A frame period must lie in [`crate::files::PERIOD_RANGE_MS`].
 fn check_period(period_ms: Option<f64>) -> Result<(), ErrorKind> {
     match period_ms {
-        Some(ms) if !(ms.is_finite() && ms > 0.0) => Err(ErrorKind::Inconsistent(format!(
-            "period_ms: {ms}, expected a positive finite number of milliseconds"
-        ))),
+        Some(ms) if !crate::files::is_plausible_period(ms) => Err(ErrorKind::Inconsistent(
+            format!("period_ms: {ms:e}, expected milliseconds from 1 to 10000"),
+        )),
         _ => Ok(()),
     }
 }

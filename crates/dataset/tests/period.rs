@@ -1,5 +1,5 @@
 //! period.txt: the optional frame period of a recording, written and read back, and refused when
-//! it is not one positive number of milliseconds.
+//! it is not one number of milliseconds from 1 to 10000.
 
 use dataset::{read_recording, write_recording, Recording};
 
@@ -45,6 +45,8 @@ fn a_bad_period_names_the_file_line_and_value() {
         ("0\n", 1, "\"0\""),
         ("-25\n", 1, "\"-25\""),
         ("inf\n", 1, "\"inf\""),
+        ("1e308\n", 1, "\"1e308\""),
+        ("0.2\n", 1, "\"0.2\""),
         ("", 1, "\"\""),
         ("25\n28\n", 2, "\"28\""),
         ("25 ms\n", 1, "\"25 ms\""),
@@ -60,9 +62,9 @@ fn a_bad_period_names_the_file_line_and_value() {
 }
 
 #[test]
-fn a_recording_refuses_a_period_that_is_not_positive() {
+fn a_recording_refuses_a_period_that_is_not_plausible() {
     let mut rec = one_frame();
-    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e308, 0.5, 10_001.0] {
         assert!(rec.set_period_ms(Some(bad)).is_err(), "{bad}");
     }
     assert_eq!(rec.period_ms(), None);

@@ -43,6 +43,16 @@ pub enum WalkerError {
 }
 
 /// Checks that `value` lies in `[lo, hi]` (and is finite).
+/// A value as a message shows it: plain when it is of an ordinary size, in exponent form when
+/// the plain form would run to hundreds of digits (`1e308`).
+fn shown(value: f64) -> String {
+    if value.is_finite() && value != 0.0 && !(1e-6..1e9).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
 pub(crate) fn check_in(
     name: &'static str,
     value: f64,
@@ -54,7 +64,7 @@ pub(crate) fn check_in(
     } else {
         Err(WalkerError::InvalidOption {
             name,
-            value: value.to_string(),
+            value: shown(value),
             expected: format!("a number in [{lo}, {hi}]"),
         })
     }
@@ -63,6 +73,14 @@ pub(crate) fn check_in(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn huge_values_are_shown_in_exponent_form() {
+        let e = check_in("gait.cadence_spm", 1e308, 20.0, 200.0).unwrap_err();
+        assert!(e.to_string().contains("= 1e308:"), "{e}");
+        let e = check_in("gait.cadence_spm", 250.0, 20.0, 200.0).unwrap_err();
+        assert!(e.to_string().contains("= 250:"), "{e}");
+    }
 
     #[test]
     fn check_in_names_the_option_and_interval() {

@@ -82,14 +82,14 @@ pub struct Args {
     pub session: Option<String>,
 }
 
-/// `--period-ms`: a positive finite number of milliseconds.
+/// `--period-ms`: milliseconds from 1 to 10000 (`dataset::files::PERIOD_RANGE_MS`).
 pub fn positive_ms(text: &str) -> Result<f64, String> {
     let ms: f64 = text
         .parse()
         .map_err(|_| format!("{text:?} is not a number of milliseconds"))?;
     FramePeriod::given(ms, "")
         .map(|p| p.ms)
-        .map_err(|_| format!("{text} is not a positive number of milliseconds"))
+        .map_err(|_| format!("{text}: expected milliseconds from 1 to 10000"))
 }
 
 /// Runs the command.
