@@ -12,7 +12,7 @@ from conftest import tiny_config
 
 from ltgad_train import augment as A
 from ltgad_train import data as D
-from ltgad_train.config import REPO_ROOT, CNNConfig, DataConfig, GaitConfig, resolve_data
+from ltgad_train.config import CNNConfig, DataConfig, GaitConfig, resolve_data
 from ltgad_train.loo import fold_groups, subject_of
 from ltgad_train.model import CNN, GaitNet
 
@@ -122,14 +122,18 @@ def test_subject_folds_hold_out_every_recording_of_a_subject() -> None:
         subject_of("walk.a")
 
 
-def test_relative_data_paths_resolve_against_the_repository() -> None:
-    assert (REPO_ROOT / "training" / "ltgad_train" / "config.py").is_file()
-    assert resolve_data("../shared/data/x") == str((REPO_ROOT.parent / "shared" / "data" / "x").resolve())
+def test_relative_data_paths_resolve_against_the_repository(tmp_path: Path, monkeypatch) -> None:
+    # The repository root as this file's location says (not the package's own constant), and the
+    # working directory plays no part.
+    repo = Path(__file__).resolve().parents[2]
+    assert (repo / "training" / "tests" / "test_augment.py").is_file()
+    monkeypatch.chdir(tmp_path)
+    assert resolve_data("../shared/data/x") == str(repo.parent / "shared" / "data" / "x")
+    assert resolve_data("runs/mine") == str(repo / "runs" / "mine")
     assert resolve_data("/abs/path") == "/abs/path" and resolve_data("") == ""
-    assert Path(resolve_data(tiny_config().data.real or "x")).is_absolute()
     default = DataConfig().real  # no machine's own path: the shared data beside the repository
-    assert not Path(default).is_absolute()
-    assert resolve_data(default) == str((REPO_ROOT.parent / "shared" / "data" / "ltgad-real").resolve())
+    assert default == "../shared/data/ltgad-real"
+    assert resolve_data(default) == str(repo.parent / "shared" / "data" / "ltgad-real")
 
 
 def test_error_breakdown_counts_every_leg_once(segments: list[D.Segment], tmp_path: Path) -> None:
