@@ -42,8 +42,7 @@ impl About {
     /// Takes the sensor's model and serial number from a `sensor` record (the first one).
     pub fn read_sensor_record(&mut self, fields: &BTreeMap<String, String>) {
         if self.sensor.is_none() {
-            let get = |key: &str| fields.get(key).map_or("", String::as_str).to_string();
-            self.sensor = Some(format!("{} ({})", get("MODL"), get("SERI")));
+            self.sensor = Some(record::metadata::sensor_name(fields));
         }
     }
 

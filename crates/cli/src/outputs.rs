@@ -64,12 +64,12 @@ impl Outputs {
     }
 
     /// A truth read back from a recording: recorded again and published.
-    pub fn recorded_truth(&mut self, truth: &record::Truth) {
+    pub fn recorded_truth(&mut self, truth: record::Truth) {
+        if let Some(v) = self.view.as_mut() {
+            v.truth(&truth);
+        }
         if let Some(r) = &self.recorder {
             r.truth(truth);
-        }
-        if let Some(v) = self.view.as_mut() {
-            v.truth(truth);
         }
     }
 
@@ -100,7 +100,7 @@ impl Outputs {
             v.scan(scan);
         }
         if let Some(truth) = self.truth.as_mut().and_then(|f| f.take_for(scan)) {
-            self.recorded_truth(&truth);
+            self.recorded_truth(truth);
         }
     }
 

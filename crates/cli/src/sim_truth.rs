@@ -7,9 +7,9 @@ use record::Truth;
 use std::sync::mpsc::Receiver;
 use walker::Truth as WalkTruth;
 
-/// The simulated sensor's timer counts 24 bits of milliseconds (it starts at 0 in `run
+/// The sensor's 24-bit time stamp, as a mask (the simulated timer starts at 0 in `run
 /// --simulate`).
-const TIMER_MASK: u64 = 0xFF_FFFF;
+const TIMER_MASK: u64 = scip::time::SENSOR_TIME_MODULUS - 1;
 
 /// The feed of one simulated sensor.
 pub struct TruthFeed {

@@ -388,14 +388,7 @@ fn a_reader_that_stops_early_ends_the_printing_commands_quietly() {
     use std::process::Stdio;
     let tmp = tempfile::tempdir().unwrap();
     let walk = tmp.path().join("walk.mcap");
-    common::ok(&common::run(&[
-        "run",
-        "--simulate",
-        "--scans",
-        "40",
-        "--record",
-        walk.to_str().unwrap(),
-    ]));
+    common::record_simulated(&walk, 40, &[]);
     let files: Vec<&str> = vec![walk.to_str().unwrap(); 400];
     let mut child = common::ltgad()
         .args(["recording", "info"])

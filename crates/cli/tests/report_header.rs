@@ -17,20 +17,13 @@ fn report_json(file: &str, extra: &[&str]) -> Value {
 #[test]
 fn the_report_names_the_patient_and_says_simulated() {
     let tmp = tempfile::tempdir().unwrap();
-    let walk = tmp.path().join("walk.mcap");
-    let walk = walk.to_str().unwrap();
-    ok(&ltgad(&[
-        "run",
-        "--simulate",
-        "--scans",
-        "150",
-        "--record",
-        walk,
-        "--patient",
-        " P-017 ",
-        "--session",
-        "week 3, with rollator",
-    ]));
+    let path = tmp.path().join("walk.mcap");
+    common::record_simulated(
+        &path,
+        150,
+        &["--patient", " P-017 ", "--session", "week 3, with rollator"],
+    );
+    let walk = path.to_str().unwrap();
     let info = ltgad(&["recording", "info", walk]);
     let text = String::from_utf8_lossy(&info.stdout).into_owned();
     ok(&info);
@@ -111,14 +104,7 @@ fn the_report_names_the_patient_and_says_simulated() {
 fn a_recording_without_a_patient_says_so() {
     let tmp = tempfile::tempdir().unwrap();
     let mcap = tmp.path().join("walk.mcap");
-    ok(&ltgad(&[
-        "run",
-        "--simulate",
-        "--scans",
-        "60",
-        "--record",
-        mcap.to_str().unwrap(),
-    ]));
+    common::record_simulated(&mcap, 60, &[]);
     let doc = report_json(mcap.to_str().unwrap(), &[]);
     let about = &doc["walks"][0]["recording"];
     assert!(

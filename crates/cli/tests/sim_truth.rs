@@ -9,18 +9,9 @@ use common::{json, ok, run as ltgad};
 #[test]
 fn a_simulated_run_is_scored_against_the_simulators_truth() {
     let tmp = tempfile::tempdir().unwrap();
-    let walk = tmp.path().join("walk.mcap");
-    let walk = walk.to_str().unwrap();
-    ok(&ltgad(&[
-        "run",
-        "--simulate",
-        "--scans",
-        "900",
-        "--seed",
-        "4",
-        "--record",
-        walk,
-    ]));
+    let path = tmp.path().join("walk.mcap");
+    common::record_simulated(&path, 900, &["--seed", "4"]);
+    let walk = path.to_str().unwrap();
     let info = json(&["recording", "info", walk, "--json"]);
     assert_eq!(info["scans"], 900, "{info}");
     assert_eq!(info["truth"], 900, "every scan has its truth: {info}");

@@ -129,6 +129,12 @@ pub fn sensor_fields(
     map
 }
 
+/// A `sensor` record's sensor as shown to people: `MODL (SERI)`.
+pub fn sensor_name(fields: &BTreeMap<String, String>) -> String {
+    let get = |key: &str| fields.get(key).map_or("", String::as_str);
+    format!("{} ({})", get("MODL"), get("SERI"))
+}
+
 /// The sensor parameters of a `sensor` record.
 pub fn parse_parameters(fields: &BTreeMap<String, String>) -> Result<Parameters, String> {
     let number = |key: &str| -> Result<u32, String> {

@@ -259,8 +259,8 @@ impl Recorder {
     }
 
     /// Queues the simulated walker's truth of a scan for `/truth`.
-    pub fn truth(&self, truth: &Truth) {
-        self.send(Command::Truth(Box::new(truth.clone())));
+    pub fn truth(&self, truth: Truth) {
+        self.send(Command::Truth(Box::new(truth)));
     }
 
     /// Queues a `/diagnostics` message about a link event, stamped now.

@@ -155,7 +155,7 @@ pub fn inspect(file: &Path) -> anyhow::Result<Info> {
                         info.patient = get(metadata::PATIENT);
                         info.session = get(metadata::SESSION);
                     }
-                    metadata::SENSOR => info.sensor = format!("{} ({})", get("MODL"), get("SERI")),
+                    metadata::SENSOR => info.sensor = metadata::sensor_name(&fields),
                     metadata::MODELS => info.models = spec_summary(&get("spec")),
                     _ => {}
                 }

@@ -251,7 +251,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .compare(&*recorded, last_stride.as_ref(), |g| *g)
             }
             // A simulated walk stays scoreable.
-            Entry::Truth(truth) => outputs.recorded_truth(&truth),
+            Entry::Truth(truth) => outputs.recorded_truth(*truth),
             _ => {}
         }
     }

@@ -19,7 +19,6 @@ use crate::scene::walker_source;
 use crate::sim_truth::TruthFeed;
 use crate::{status, values};
 use anyhow::Context;
-use geom::Mounting;
 use hokuyo_sim::{SimConfig, SimSensor, SimThread, TcpServer};
 use infer::{Pipeline, PipelineConfig};
 use record::RecorderOptions;
@@ -154,8 +153,6 @@ fn apply_config(args: &mut Args, config: &Config) {
     if args.baud.is_none() {
         args.baud = config.number("sensor.baud").map(|b| b as u32);
     }
-    args.upside_down |= config.flag("mounting.upside_down").unwrap_or(false);
-    args.yaw_deg = args.yaw_deg.or(config.number("mounting.yaw_deg"));
     args.models.models = args
         .models
         .models
@@ -214,11 +211,7 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
     let gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
-    let mounting = Mounting {
-        upside_down: args.upside_down,
-        yaw: args.yaw_deg.unwrap_or(0.0).to_radians(),
-        offset: [0.0, 0.0],
-    };
+    let mounting = config.mounting(args.upside_down, args.yaw_deg);
     let pipeline = Pipeline::new(
         models,
         PipelineConfig {

@@ -271,6 +271,19 @@ impl Config {
     pub fn flag(&self, name: &str) -> Option<bool> {
         self.settings.get(name).and_then(|s| s.value.as_bool())
     }
+
+    /// How the laser is mounted: `--upside-down` or `mounting.upside_down`; `--yaw-deg`, else
+    /// `mounting.yaw_deg`, else 0.
+    pub fn mounting(&self, upside_down: bool, yaw_deg: Option<f64>) -> geom::Mounting {
+        geom::Mounting {
+            upside_down: upside_down || self.flag("mounting.upside_down").unwrap_or(false),
+            yaw: yaw_deg
+                .or(self.number("mounting.yaw_deg"))
+                .unwrap_or(0.0)
+                .to_radians(),
+            offset: [0.0, 0.0],
+        }
+    }
 }
 
 fn as_number(v: &toml::Value) -> Option<f64> {

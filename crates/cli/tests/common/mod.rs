@@ -22,6 +22,16 @@ pub fn ok(out: &Output) -> String {
     stderr
 }
 
+/// Records `scans` scans of the built-in simulated walker into `path` (`ltgad run --simulate
+/// --scans N --record PATH EXTRA...`), which must succeed.
+pub fn record_simulated(path: &std::path::Path, scans: u32, extra: &[&str]) {
+    let scans = scans.to_string();
+    let mut args = vec!["run", "--simulate", "--scans", &scans, "--record"];
+    args.push(path.to_str().expect("a UTF-8 path"));
+    args.extend_from_slice(extra);
+    ok(&run(&args));
+}
+
 /// The JSON on stdout of `ltgad ARGS`, which must succeed.
 pub fn json(args: &[&str]) -> serde_json::Value {
     let out = run(args);

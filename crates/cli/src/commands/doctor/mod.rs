@@ -348,15 +348,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             None
         }
     };
-    let mounting = geom::Mounting {
-        upside_down: args.upside_down || config.flag("mounting.upside_down").unwrap_or(false),
-        yaw: args
-            .yaw_deg
-            .or(config.number("mounting.yaw_deg"))
-            .unwrap_or(0.0)
-            .to_radians(),
-        offset: [0.0, 0.0],
-    };
+    let mounting = config.mounting(args.upside_down, args.yaw_deg);
     let simulator;
     let endpoint = if args.simulate {
         let (endpoint, thread) =
