@@ -7,7 +7,6 @@ from __future__ import annotations
 import ast
 import inspect
 import json
-import subprocess
 import types
 import typing
 from pathlib import Path
@@ -17,6 +16,7 @@ import ltgad._ltgad as native
 import ltgad.types as T
 import numpy as np
 import pytest
+from conftest import record_walk
 
 REPO = Path(__file__).resolve().parent.parent
 STUB = Path(native.__file__).parent / "_ltgad.pyi"
@@ -179,12 +179,7 @@ def test_frames_state_and_tracks_are_their_typed_dicts(tracked):
 
 def test_read_mcap_is_its_typed_dict(ltgad_bin, tmp_path):
     path = tmp_path / "walk.mcap"
-    run = subprocess.run(
-        [ltgad_bin, "run", "--seed", "5", "--scans", "300", "--record", path],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    run = record_walk(ltgad_bin, path, "--scans", "300")
     assert run.returncode == 0, run.stderr
     rec = ltgad.read_mcap(path)
     assert rec["gait_parameters"] and rec["events"] and rec["metadata"], (

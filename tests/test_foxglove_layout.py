@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
 from pathlib import Path
 
 import pytest
+from conftest import record_walk
 from mcap.reader import make_reader
 
 REPO = Path(__file__).resolve().parent.parent
@@ -33,12 +33,7 @@ def _placed(node) -> list[str]:
 def recording(ltgad_bin, tmp_path_factory) -> dict:
     """Channels (topic → schema name and JSON schema) and the `/tf` frames of a real recording."""
     path = tmp_path_factory.mktemp("layout") / "walk.mcap"
-    run = subprocess.run(
-        [ltgad_bin, "run", "--seed", "3", "--scans", "200", "--record", path],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    run = record_walk(ltgad_bin, path, "--scans", "200", seed=3)
     assert run.returncode == 0, run.stderr
     channels, frames = {}, set()
     with open(path, "rb") as f:

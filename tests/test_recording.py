@@ -15,6 +15,7 @@ from pathlib import Path
 
 import jsonschema
 import pytest
+from conftest import record_walk
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap.stream_reader import StreamReader
@@ -51,16 +52,6 @@ def validators() -> dict[str, jsonschema.Draft202012Validator]:
     return out
 
 
-def record(ltgad_bin: Path, path: Path, *args: str, **kwargs) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [ltgad_bin, "run", "--seed", "5", "--record", str(path), *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        **kwargs,
-    )
-
-
 def messages_until_error(path: Path) -> tuple[list, Exception | None]:
     """Every message a streaming read (no summary needed, CRCs checked) gets, and the error that
     ended it (None: a clean end)."""
@@ -81,7 +72,7 @@ def walk(ltgad_bin, tmp_path_factory) -> tuple[Path, list[str], list[dict]]:
     lines of --gait-out."""
     folder = tmp_path_factory.mktemp("walk")
     path, strides = folder / "walk.mcap", folder / "strides.jsonl"
-    run = record(ltgad_bin, path, "--scans", str(SCANS), "--format", "jsonl", "--gait-out", str(strides))
+    run = record_walk(ltgad_bin, path, "--scans", str(SCANS), "--format", "jsonl", "--gait-out", str(strides))
     assert run.returncode == 0, run.stderr
     assert f"recording to {path}" in run.stderr
     lines = run.stdout.splitlines()
@@ -274,7 +265,7 @@ def test_a_full_disk_stops_the_recording_and_tracking_goes_on(ltgad_bin, tmp_pat
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
     # The status line goes to the log every --status-every seconds when stdout is not a terminal.
-    run = record(ltgad_bin, path, "--duration", "6", "--status-every", "1", preexec_fn=limit_file_size)
+    run = record_walk(ltgad_bin, path, "--duration", "6", "--status-every", "1", preexec_fn=limit_file_size)
     # Tracking goes on to the end, and the run says the recording stopped: exit 1.
     assert run.returncode == 1, run.stderr
     assert "the recording stopped before the end of the run" in run.stderr, run.stderr
