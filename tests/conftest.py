@@ -28,17 +28,3 @@ def ltgad_bin() -> Path:
     subprocess.run(["cargo", "build", "-q", "--bin", "ltgad"], cwd=REPO, check=True)
     target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
     return target / "debug" / "ltgad"
-
-
-def record_walk(
-    ltgad_bin: Path, path: Path, *args: str, seed: int = 5, **kwargs
-) -> subprocess.CompletedProcess:
-    """`ltgad run --seed SEED --record PATH ARGS...` (the built-in simulated walker), run to its end;
-    `kwargs` go to `subprocess.run`."""
-    return subprocess.run(
-        [ltgad_bin, "run", "--seed", str(seed), "--record", str(path), *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        **kwargs,
-    )

@@ -16,7 +16,7 @@ import ltgad._ltgad as native
 import ltgad.types as T
 import numpy as np
 import pytest
-from conftest import record_walk
+from sim_walks import record_walk
 
 REPO = Path(__file__).resolve().parent.parent
 STUB = Path(native.__file__).parent / "_ltgad.pyi"

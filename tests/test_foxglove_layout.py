@@ -10,8 +10,8 @@ import re
 from pathlib import Path
 
 import pytest
-from conftest import record_walk
 from mcap.reader import make_reader
+from sim_walks import record_walk
 
 REPO = Path(__file__).resolve().parent.parent
 LAYOUT = REPO / "docs" / "foxglove-layout.json"

@@ -15,10 +15,10 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-from conftest import record_walk
 from mcap.exceptions import McapError
 from mcap.reader import NonSeekingReader, make_reader
 from mcap.stream_reader import StreamReader
+from sim_walks import record_walk
 
 REPO = Path(__file__).resolve().parent.parent
 FOXGLOVE = REPO / "tests" / "fixtures" / "foxglove-schemas"

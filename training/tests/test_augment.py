@@ -8,7 +8,7 @@ import ltgad
 import numpy as np
 import pytest
 import torch
-from conftest import tiny_config
+from tiny_models import tiny_config
 
 from ltgad_train import augment as A
 from ltgad_train import data as D

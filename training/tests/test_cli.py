@@ -86,7 +86,7 @@ def test_evaluate_json_matches_an_independent_computation(
 def test_evaluate_torch_matches_onnx(
     exported: tuple[Bundle, Path], recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from conftest import tiny_config
+    from tiny_models import tiny_config
 
     from ltgad_train.config import to_dict
     from ltgad_train.model import save_checkpoint

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import ltgad
 import numpy as np
-from conftest import tiny_config
+from tiny_models import tiny_config
 
 from ltgad_train import data as D
 

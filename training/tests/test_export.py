@@ -10,7 +10,7 @@ import numpy as np
 import onnx
 import pytest
 import torch
-from conftest import tiny_bundle, tiny_config
+from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
 from ltgad_train.config import REPO_ROOT, to_dict

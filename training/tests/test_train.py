@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from conftest import tiny_config
+from tiny_models import tiny_config
 
 from ltgad_train import data as D
 from ltgad_train.config import apply_overrides, from_dict, to_dict
