@@ -40,6 +40,36 @@ def test_push_takes_the_recordings_own_float32_points(walk):
         as32.push(np.zeros((3, 3), np.float32))
     with pytest.raises(ValueError, match=r"expected shape \(F, 4\)"):
         as32.gait_logits(np.zeros((3, 2), np.float32))
+    with pytest.raises(ValueError, match=r"period_ms 0e0: expected milliseconds from 1 to 10000"):
+        as32.gait_logits(walk.centers[:50], period_ms=0.0)
+
+
+def test_a_recording_states_its_frame_period_and_keeps_it(tmp_path):
+    urg = ltgad.simulate(20, seed=1, sensor="URG-04LX")
+    assert urg.period_ms == 100.0
+    ltgad.write_recording(tmp_path / "urg", urg)
+    assert ltgad.read_recording(tmp_path / "urg").period_ms == 100.0
+    made = ltgad.Recording(urg.points, urg.centers, period_ms=40.0)
+    assert made.period_ms == 40.0
+    assert ltgad.Recording(urg.points, urg.centers).period_ms is None
+    with pytest.raises(ltgad.DatasetError, match="period_ms: 5e-1, expected milliseconds from 1 to 10000"):
+        ltgad.Recording(urg.points, urg.centers, period_ms=0.5)
+
+
+def test_gait_steps_is_the_runtimes_clock(walk):
+    tracker = ltgad.Tracker(models=MODELS)
+    centres = np.ascontiguousarray(walk.centers[:80])
+    steps, last = ltgad.gait_steps(centres, 100.0)
+    assert steps.shape == (1 + 79 * 4, 4) and last.tolist() == list(range(0, 317, 4))
+    np.testing.assert_allclose(steps[2], (centres[0] + centres[1]) / 2, atol=1e-6)
+    # the graph run on those steps, each frame its last step's output, is what the runtime gives a 100 ms walk
+    one_step = tracker.gait_logits(steps)
+    np.testing.assert_allclose(one_step[last], tracker.gait_logits(centres, period_ms=100.0), atol=1e-5)
+    same, ident = ltgad.gait_steps(centres, 25.0)
+    np.testing.assert_array_equal(same, centres)
+    assert ident.tolist() == list(range(80))
+    with pytest.raises(ValueError, match=r"expected shape \(F, 4\)"):
+        ltgad.gait_steps(np.zeros((3, 2), np.float32), 25.0)
 
 
 def _python(code: str, cwd: Path, **env: str) -> subprocess.CompletedProcess:

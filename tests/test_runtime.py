@@ -85,14 +85,18 @@ def test_batch_tracking_matches_frame_by_frame(walk):
     assert np.abs(batch["decoded"] - decoded).max() <= 1e-5
     assert (batch["segment"] == 0).all() and (batch["gait_code"] >= 1).all()
     np.testing.assert_allclose(batch["probabilities"].sum(1), 1.0, atol=1e-5)
-    # The tracker's own gait graph on the same centres gives the same logits (batch, zero state).
-    again = tracker.gait_logits(np.ascontiguousarray(batch["decoded"]))
+    # The tracker's own gait graph on the same centres at the walk's period gives the same logits
+    # (batch, zero state); the simulated walk is a UBG-04LX-F01's, 28 ms, and the graph runs at 25 ms.
+    assert walk.period_ms == pytest.approx(28.0, abs=0.01)
+    decoded = np.ascontiguousarray(batch["decoded"])
+    again = tracker.gait_logits(decoded, period_ms=walk.period_ms)
     np.testing.assert_array_equal(again, batch["gait_logits"])
+    # At the graph's own period (the default) each frame is one step: onnxruntime's own run agrees.
+    one_step = tracker.gait_logits(decoded)
     ref = Reference()
-    logits = np.concatenate(
-        [ref.run("gait", batch["decoded"][i : i + 128]) for i in range(0, len(walk), 128)]
-    )
-    assert np.abs(logits - batch["gait_logits"]).max() <= 1e-5
+    logits = np.concatenate([ref.run("gait", decoded[i : i + 128]) for i in range(0, len(walk), 128)])
+    assert np.abs(logits - one_step).max() <= 1e-5
+    assert np.abs(one_step - batch["gait_logits"]).max() > 1e-3, "28 ms frames are not 25 ms steps"
 
 
 def test_state_is_visible_settable_and_reset(walk):

@@ -148,6 +148,9 @@ class RunConfig:
     # per-window tempo: the window is resampled in time by a factor drawn log-uniformly from
     # [1 / (1 + gait_tempo), 1 + gait_tempo] (faster and slower walking; labels from the nearest frame)
     gait_tempo: float = 0.0
+    # resample every gait window from its recording's frame period to the gait graph's (25 ms), as the runtime feeds
+    # the graph whatever the sensor: the simulated walks are a UBG-04LX-F01's 28 ms frames, the real recordings 25 ms
+    gait_clock: bool = False
     # per-axis ranges of that scale, overriding gait_geometry for one axis: step width (x) and step length (y),
     # e.g. gait_width=0.4,1.3 reaches the 10 cm bases of narrow-based patients, gait_length=0.3,1.4 shuffling
     gait_width: tuple[float, ...] = ()

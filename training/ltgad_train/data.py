@@ -34,6 +34,7 @@ class Segment:
     labelled: np.ndarray  # (T,) bool: centres are a usable tracking label (inside the box)
     hidden: np.ndarray | None  # (T, 2) bool: leg hidden from the laser (simulated only)
     synthetic: bool
+    period_ms: float = ltgad.ASSUMED_PERIOD_MS  # time between two frames (the recording's period.txt)
 
     def __len__(self) -> int:
         return len(self.centers)
@@ -50,6 +51,7 @@ class Segment:
             self.labelled[start:end],
             None if self.hidden is None else self.hidden[start:end],
             self.synthetic,
+            self.period_ms,
         )
 
 
@@ -99,6 +101,7 @@ def recording_segments(
         for start, end in rec.gait_segments:
             gait[start : end + 1] = codes[start : end + 1]
     hidden = _hidden(rec)
+    period = rec.period_ms or ltgad.ASSUMED_PERIOD_MS
     out = []
     for start, end in spans:
         sl = slice(start, end + 1)
@@ -112,6 +115,7 @@ def recording_segments(
                 inside(c),
                 None if hidden is None else hidden[sl],
                 synthetic,
+                period,
             )
         )
     return out
@@ -350,4 +354,4 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
     if variant >= 2:
         pts, cen = A.perturb(pts, cen, seg.labelled, rng, cfg, per_frame=False)
     hidden = None if seg.hidden is None else (mirror_legs(seg.hidden) if mirror else seg.hidden)
-    return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic)
+    return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic, seg.period_ms)

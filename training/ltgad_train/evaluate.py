@@ -32,8 +32,8 @@ class Runner(Protocol):
         """(T, P, 2) points of one segment -> (T, 294) revised grids."""
         ...
 
-    def gait(self, centers: np.ndarray) -> np.ndarray:
-        """(T, 4) leg centres of one segment -> (T, 4) gait logits."""
+    def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
+        """(T, 4) leg centres of one segment, `period_ms` apart (None: the graph's period) -> (T, 4) gait logits."""
         ...
 
 
@@ -41,6 +41,21 @@ def raster_chunks(points: np.ndarray, chunk: int = CHUNK):
     """Yield (chunk, 1, 112, 112) float32 rasters of consecutive frames."""
     for i in range(0, len(points), chunk):
         yield D.rasters(points[i : i + chunk])
+
+
+# the frame period the gait graph is trained at: the real recordings' (the LTGAD database's 40 Hz); exported as
+# model-spec.json's gait.frame_period_ms, by which the runtime steps the graph whatever the sensor's period
+GAIT_PERIOD_MS = 25.0
+
+
+def on_graph_clock(run, centers: np.ndarray, period_ms: float | None, graph_period_ms: float) -> np.ndarray:
+    """`run` (the gait graph over a sequence of steps) at the graph's own period, given centres `period_ms` apart
+    (None: that period): the runtime's steps (`ltgad.gait_steps`), each frame the output of its last step."""
+    c = np.ascontiguousarray(centers, np.float32)
+    if period_ms is None or period_ms == graph_period_ms or len(c) == 0:
+        return run(c)
+    steps, last = ltgad.gait_steps(c, period_ms, graph_period_ms)
+    return run(steps)[last]
 
 
 class TorchRunner:
@@ -63,10 +78,14 @@ class TorchRunner:
         return np.concatenate(out) if out else np.zeros((0, ltgad.GRID_VALUES), np.float32)
 
     @torch.no_grad()
-    def gait(self, centers: np.ndarray) -> np.ndarray:
+    def _gait(self, centers: np.ndarray) -> np.ndarray:
         x = torch.from_numpy(np.asarray(centers, np.float32)).unsqueeze(0)  # (1, T, 4)
         logits, _ = self.bundle.gait(x)
         return logits.squeeze(0).numpy()
+
+    def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
+        """Gait logits (T, 4) of centres `period_ms` apart (None: the graph's own period), as the runtime runs it."""
+        return on_graph_clock(self._gait, centers, period_ms, GAIT_PERIOD_MS)
 
 
 SPEC_FIELDS = ("tracker.file", "tracker.input.name", "tracker.output.name", "tracker.output.shape", "tracker.state",
@@ -127,9 +146,13 @@ class OnnxRunner:
     def track(self, points: np.ndarray) -> np.ndarray:
         return self._stream("tracker", list(raster_chunks(points)))
 
-    def gait(self, centers: np.ndarray) -> np.ndarray:
+    def _gait(self, centers: np.ndarray) -> np.ndarray:
         c = np.asarray(centers, np.float32)
         return self._stream("gait", [c[i : i + CHUNK] for i in range(0, len(c), CHUNK)])
+
+    def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
+        """Gait logits (T, 4) of centres `period_ms` apart (None: the graph's own period), as the runtime runs it."""
+        return on_graph_clock(self._gait, centers, period_ms, self.spec["gait"].get("frame_period_ms", GAIT_PERIOD_MS))
 
 
 def decode(grids: np.ndarray) -> np.ndarray:
@@ -155,7 +178,7 @@ def run_segments(runner: Runner, segments: list[D.Segment], with_gait: bool = Tr
     out = []
     for seg in segments:
         pred = decode(runner.track(seg.points))
-        logits = runner.gait(pred) if with_gait and len(pred) else None
+        logits = runner.gait(pred, seg.period_ms) if with_gait and len(pred) else None
         gait = logits.argmax(-1) if logits is not None else np.zeros(len(pred), np.int64)
         out.append(SegmentResult(seg, pred, gait, logits))
     return out
@@ -200,7 +223,7 @@ def gait_annotated(runner: Runner, segments: list[D.Segment]) -> tuple[dict[str,
     """Gait summary from annotated centres over gait segments, plus the per-segment logits (T, 4)."""
     preds, true, per = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)], []
     for seg in segments:
-        lg = runner.gait(seg.centers) if len(seg) else np.zeros((0, 4), np.float32)
+        lg = runner.gait(seg.centers, seg.period_ms) if len(seg) else np.zeros((0, 4), np.float32)
         p = lg.argmax(-1)
         per.append(lg)
         m = seg.gait > 0

@@ -26,7 +26,7 @@ import torch
 from torch import nn
 
 from .config import json_safe, to_dict
-from .evaluate import OnnxRunner, TorchRunner
+from .evaluate import GAIT_PERIOD_MS, OnnxRunner, TorchRunner
 from .model import Bundle, parameter_count
 
 SPEC_FORMAT = "ltgad-model-spec"
@@ -159,6 +159,9 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     gait_spec = _export_stream(
         b.gait, b.gait.rnn, torch.zeros(2, 4), ("centers", "logits"), out / "gait.onnx", batch_axis=True
     )
+    # the period of the real recordings the gait stage learns from (the LTGAD database's 40 Hz); the runtime
+    # steps the graph once per period whatever the sensor's scan period
+    gait_spec["frame_period_ms"] = GAIT_PERIOD_MS
     gait_spec["input"]["values"] = "decoded leg centres in metres (x_right, y_right, x_left, y_left), walker frame"
     gait_spec["output"]["values"] = "unnormalised scores of the gait classes (softmax for probabilities)"
     gait_spec["input"]["features"] = (

@@ -27,7 +27,7 @@ from tqdm import tqdm
 
 from . import data as D
 from .config import RunConfig, StageConfig, to_dict
-from .evaluate import TorchRunner, decode, run_segments, tracking_of
+from .evaluate import GAIT_PERIOD_MS, TorchRunner, decode, run_segments, tracking_of
 from .losses import class_weights, double_support_loss, gait_loss, grid_loss
 from .metrics import gait_summary
 from .model import Bundle, load_checkpoint, save_checkpoint
@@ -374,7 +374,7 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
             variants = [s, D.augmented_segment(s, 1, np.random.default_rng(0), cfg.data)] if mirror else [s]
             for v in variants:
                 pred = decode(runner.track(v.points)).astype(np.float32)
-                res.append(D.Segment(v.name + "#tracked", v.points, pred, v.gait, v.labelled, None, False))
+                res.append(D.Segment(v.name + "#tracked", v.points, pred, v.gait, v.labelled, None, False, v.period_ms))
         return res
 
     with_tracked = mix["tracked"] > 0
@@ -390,10 +390,13 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
 
 def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: RunConfig, noise: bool):
     """A training window of `length` frames of `seg`: centres (length, 4) and classes (padding -1), mirrored,
-    resampled in time (`gait_tempo`), with the legs' separation scaled (`gait_geometry`) and noise."""
+    resampled in time (`gait_tempo`; `gait_clock`: from the segment's period to the graph's), with the legs'
+    separation scaled (`gait_geometry`) and noise."""
     tempo = 1.0
     if cfg.gait_tempo > 0:
         tempo = float(np.exp(rng.uniform(-np.log1p(cfg.gait_tempo), np.log1p(cfg.gait_tempo))))
+    if cfg.gait_clock:  # source frames per graph step
+        tempo *= GAIT_PERIOD_MS / seg.period_ms
     span = int(np.ceil((length - 1) * tempo)) + 1
     start = int(rng.integers(0, max(1, len(seg) - span + 1)))
     c, g = np.asarray(seg.centers[start : start + span]), np.asarray(seg.gait[start : start + span])
@@ -467,7 +470,7 @@ def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bo
             for s in seqs[key]:
                 m = s.gait > 0
                 if m.any():
-                    p.append(runner.gait(s.centers).argmax(-1)[m])
+                    p.append(runner.gait(s.centers, s.period_ms).argmax(-1)[m])
                     t.append(D.gait_classes(s.gait[m]))
             if p:
                 info[key + "_acc"] = gait_summary(np.concatenate(p), np.concatenate(t))["accuracy"]

@@ -280,6 +280,22 @@ def test_gait_windows_resampled_in_time_keep_labels_with_their_frames() -> None:
     assert len(tempos) > 10, "tempos vary between windows"
 
 
+def test_gait_clock_resamples_a_28_ms_walk_to_the_graphs_25_ms_and_leaves_25_ms_alone() -> None:
+    cfg = tiny_config()
+    cfg.data.mirror_p = 0.0
+    cfg.gait_clock = True
+    seg = _walk(400)
+    seg.period_ms = 28.0
+    c, y = _gait_window(seg, 64, np.random.default_rng(1), cfg, noise=False)
+    source = (c[:, 3] - 0.3) / 0.001
+    np.testing.assert_allclose(np.diff(source), 25.0 / 28.0, atol=1e-3)
+    at = round(float(source[0])) + np.arange(64) * 25.0 / 28.0  # the source frame of each step
+    np.testing.assert_array_equal(y, D.gait_classes((np.rint(at).astype(int) // 7 % 4 + 1).astype(np.int64)))
+    seg.period_ms = 25.0
+    c, _ = _gait_window(seg, 64, np.random.default_rng(1), cfg, noise=False)
+    np.testing.assert_allclose(np.diff((c[:, 3] - 0.3) / 0.001), 1.0, atol=1e-3)
+
+
 def test_prepare_gives_every_fold_the_same_simulated_frames() -> None:
     from ltgad_train.train import prepare
 

@@ -43,10 +43,13 @@ pub fn track_recordings(
     tracking: &Tracking,
 ) -> Result<Vec<Vec<TrackedSegment>>, infer::Error> {
     let raster = tracking.raster;
-    let mut points: Vec<Vec<&[[f32; 2]]>> = Vec::new();
-    for (rec, _) in recordings {
+    let mut points: Vec<infer::SegmentFrames> = Vec::new();
+    for (rec, period) in recordings {
         for s in rec.segments() {
-            points.push((s.start..=s.end).map(|i| rec.frame_points(i)).collect());
+            points.push(infer::SegmentFrames {
+                frames: (s.start..=s.end).map(|i| rec.frame_points(i)).collect(),
+                period_ms: period.ms,
+            });
         }
     }
     let tracks = infer::track_segments(
@@ -64,7 +67,7 @@ pub fn track_recordings(
             let (track, pts) = tracks.next().expect("one track per segment");
             let frames = infer::frames_of(
                 &track,
-                pts,
+                &pts.frames,
                 period.ms,
                 k as u64,
                 &raster,

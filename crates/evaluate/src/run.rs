@@ -146,8 +146,9 @@ pub fn evaluate(
         }
     }
     for (r, (_, rec)) in recordings.iter().enumerate() {
+        let period = inputs[r].1;
         for s in rec.gait_segments() {
-            let logits = models.gait_logits(&rec.centers()[s.start..=s.end])?;
+            let logits = models.gait_logits(&rec.centers()[s.start..=s.end], period.ms)?;
             for (k, frame) in (s.start..=s.end).enumerate() {
                 if let Some(state) = GaitState::from_code(codes[r][frame]) {
                     tallies[r]

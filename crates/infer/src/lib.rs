@@ -16,6 +16,8 @@
 //! - [`graph`]: one ONNX graph with preallocated inputs and outputs (no allocation per frame).
 //! - [`state`]: recurrent state the caller owns, copies and resets.
 //! - [`kalman`]: the per-leg constant-velocity filter.
+//! - [`gait_clock`]: the gait graph's steps at the period it was trained at, from frames at any
+//!   sensor's period.
 //! - [`frame`]: the output of one scan ([`Frame`]: a [`geom::Prediction`] and what the pipeline saw)
 //!   and the steps after the tracker graph.
 //! - [`pipeline`]: the per-scan pipeline.
@@ -24,6 +26,7 @@
 
 mod error;
 pub mod frame;
+pub mod gait_clock;
 pub mod graph;
 pub mod kalman;
 pub mod models;
@@ -35,8 +38,9 @@ pub mod state;
 
 pub use error::Error;
 pub use frame::{Frame, OcclusionConfig};
+pub use gait_clock::{GaitClock, DEFAULT_GAIT_PERIOD_MS};
 pub use kalman::{FilterConfig, LegFilter};
-pub use offline::{frames_of, track_segments, SegmentTrack};
+pub use offline::{frames_of, track_segments, SegmentFrames, SegmentTrack};
 pub use pipeline::{Pipeline, PipelineConfig, ScanInput, StageTimes, STAGES};
 
 pub use models::{resolve_models_dir, Models};

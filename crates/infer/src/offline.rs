@@ -4,6 +4,7 @@
 //! one model instance and one thread each.
 
 use crate::frame::{gait_of, Frame, PostProcess};
+use crate::gait_clock::schedule;
 use crate::models::Models;
 use crate::pipeline::PipelineConfig;
 use crate::runtime::RuntimeOptions;
@@ -44,8 +45,14 @@ pub fn rasterize_frames(raster: &Raster, frames: &[&[[f32; 2]]], out: &mut Vec<f
 }
 
 impl Models {
-    /// Tracks one segment from zero state and classifies its gait from the decoded centres.
-    pub fn track_frames(&mut self, frames: &[&[[f32; 2]]]) -> Result<SegmentTrack, Error> {
+    /// Tracks one segment from zero state and classifies its gait from the decoded centres;
+    /// frame `k` was taken at `k · period_ms` (the gait graph runs at its own period, see
+    /// [`crate::gait_clock`]).
+    pub fn track_frames(
+        &mut self,
+        frames: &[&[[f32; 2]]],
+        period_ms: f64,
+    ) -> Result<SegmentTrack, Error> {
         let grid = LabelGrid {
             bbox: self.raster.bbox,
             ..LabelGrid::default()
@@ -64,20 +71,29 @@ impl Models {
                 out.confidence.push(confidence);
             }
         }
-        out.gait_logits = self.gait_logits(&out.decoded)?;
+        out.gait_logits = self.gait_logits(&out.decoded, period_ms)?;
         Ok(out)
     }
 
-    /// Gait logits of a sequence of centres (`x_r, y_r, x_l, y_l`) from zero state.
-    pub fn gait_logits(&mut self, centres: &[[f32; 4]]) -> Result<Vec<[f32; 4]>, Error> {
+    /// Gait logits of a sequence of centres (`x_r, y_r, x_l, y_l`), frame `k` taken at
+    /// `k · period_ms` rounded to the millisecond (the resolution of a sensor's time stamps), from
+    /// zero state: the graph runs at its own period on centres interpolated between the frames
+    /// ([`crate::GaitClock`], [`schedule`]), and each frame gets the logits of the last step due by its time (what the
+    /// live pipeline gives the same frames).
+    pub fn gait_logits(
+        &mut self,
+        centres: &[[f32; 4]],
+        period_ms: f64,
+    ) -> Result<Vec<[f32; 4]>, Error> {
+        let (steps, last) = schedule(centres, period_ms, self.spec.gait_period_ms);
         let mut state = self.gait.zero_state();
-        let mut out = Vec::with_capacity(centres.len());
-        for chunk in centres.chunks(CHUNK) {
+        let mut logits: Vec<[f32; 4]> = Vec::with_capacity(steps.len());
+        for chunk in steps.chunks(CHUNK) {
             let flat: Vec<f32> = chunk.iter().flatten().copied().collect();
-            let logits = self.gait.run_frames(&flat, &mut state)?;
-            out.extend(logits.chunks_exact(4).map(|l| [l[0], l[1], l[2], l[3]]));
+            let out = self.gait.run_frames(&flat, &mut state)?;
+            logits.extend(out.chunks_exact(4).map(|l| [l[0], l[1], l[2], l[3]]));
         }
-        Ok(out)
+        Ok(last.into_iter().map(|i| logits[i]).collect())
     }
 }
 
@@ -122,13 +138,22 @@ pub fn frames_of(
     out
 }
 
-/// Tracks every segment (each a list of frames' points) from zero state on `threads` threads,
-/// each with its own instance of the models in `dir`. Results are in the order of `segments`.
+/// One segment to track in batch: its frames' points, frame `k` taken at `k · period_ms`.
+#[derive(Debug, Clone)]
+pub struct SegmentFrames<'a> {
+    /// Each frame's points (m; NaN and `(0, 0)` are no points).
+    pub frames: Vec<&'a [[f32; 2]]>,
+    /// Time between two frames, ms.
+    pub period_ms: f64,
+}
+
+/// Tracks every segment from zero state on `threads` threads, each with its own instance of
+/// the models in `dir`. Results are in the order of `segments`.
 pub fn track_segments(
     dir: &Path,
     raster: Raster,
     options: &RuntimeOptions,
-    segments: &[Vec<&[[f32; 2]]>],
+    segments: &[SegmentFrames],
     threads: usize,
 ) -> Result<Vec<SegmentTrack>, Error> {
     let threads = threads.clamp(1, segments.len().max(1));
@@ -138,10 +163,10 @@ pub fn track_segments(
         let mut models = Models::load_for(dir, raster, options)?;
         loop {
             let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(frames) = segments.get(i) else {
+            let Some(segment) = segments.get(i) else {
                 return Ok(());
             };
-            let track = models.track_frames(frames)?;
+            let track = models.track_frames(&segment.frames, segment.period_ms)?;
             results
                 .lock()
                 .expect("no worker panics while holding the lock")[i] = Some(track);

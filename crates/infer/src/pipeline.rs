@@ -1,6 +1,7 @@
 //! The per-scan pipeline: scan → points → raster → tracker → decode → filters → gait.
 
 use crate::frame::{gait_of, Frame, OcclusionConfig, PostProcess};
+use crate::gait_clock::GaitClock;
 use crate::kalman::FilterConfig;
 use crate::models::Models;
 use crate::state::State;
@@ -59,6 +60,8 @@ pub struct Pipeline {
     frame: Frame,
     segment: u64,
     times: StageTimes,
+    gait_clock: GaitClock,
+    gait_steps: Vec<[f32; 4]>,
 }
 
 impl Pipeline {
@@ -68,6 +71,7 @@ impl Pipeline {
             bbox: models.raster.bbox,
             ..LabelGrid::default()
         };
+        let gait_clock = GaitClock::new(models.spec.gait_period_ms);
         Ok(Pipeline {
             state: models.zero_state(),
             post: PostProcess::new(grid, config.occlusion, config.filter),
@@ -77,6 +81,8 @@ impl Pipeline {
             frame: Frame::default(),
             segment: 0,
             times: StageTimes::default(),
+            gait_clock,
+            gait_steps: Vec::with_capacity(64),
         })
     }
 
@@ -127,6 +133,7 @@ impl Pipeline {
     pub fn reset(&mut self) {
         self.state.reset();
         self.post.reset();
+        self.gait_clock.reset();
         self.segment += 1;
     }
 
@@ -140,7 +147,8 @@ impl Pipeline {
         self.models.tracker.last_output()
     }
 
-    /// The gait graph's logits of the last scan.
+    /// The gait graph's logits of its last step (due by the last scan's time; see
+    /// [`crate::gait_clock`]).
     pub fn last_logits(&self) -> &[f32] {
         self.models.gait.last_output()
     }
@@ -243,9 +251,15 @@ impl Pipeline {
             frame,
         );
         mark(4, &mut lap);
-        self.models.gait.input_mut().copy_from_slice(&frame.decoded);
-        let logits = self.models.gait.step(&mut self.state.gait)?;
-        frame.prediction.gait = gait_of(logits);
+        // the gait graph at its own period: none, one or several steps for this scan
+        self.gait_steps.clear();
+        self.gait_clock
+            .advance(time_ms as f64, frame.decoded, &mut self.gait_steps);
+        for centres in &self.gait_steps {
+            self.models.gait.input_mut().copy_from_slice(centres);
+            self.models.gait.step(&mut self.state.gait)?;
+        }
+        frame.prediction.gait = gait_of(self.models.gait.last_output());
         mark(5, &mut lap);
         let p = &mut frame.prediction;
         p.timestamp_ms = time_ms;

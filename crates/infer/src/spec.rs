@@ -1,6 +1,7 @@
 //! `model-spec.json`: what the exported graphs expect, checked field by field against what this
 //! runtime does before any graph is loaded. A mismatch is refused with the name of the field.
 
+use crate::gait_clock::{DEFAULT_GAIT_PERIOD_MS, GAIT_PERIOD_RANGE_MS};
 use crate::Error;
 use geom::{GaitState, LabelGrid, Raster, GRID_VALUES, VALUES_PER_CELL};
 use serde_json::Value;
@@ -68,6 +69,10 @@ pub struct ModelSpec {
     pub tracker: GraphSpec,
     /// The gait classifier (centres → logits).
     pub gait: GraphSpec,
+    /// The frame period the gait graph was trained at (`gait.frame_period_ms`, ms;
+    /// [`DEFAULT_GAIT_PERIOD_MS`] when the spec does not say): the runtime feeds it one step per
+    /// period whatever the sensor's (see [`crate::gait_clock`]).
+    pub gait_period_ms: f64,
     /// The whole document, for recording alongside the output.
     pub document: Value,
 }
@@ -269,12 +274,35 @@ impl ModelSpec {
         for (key, g) in [("tracker", &tracker), ("gait", &gait)] {
             check_sha(&r, dir, key, g)?;
         }
+        let gait_period_ms = gait_period(&r, &document)?;
         Ok(ModelSpec {
             path,
             tracker,
             gait,
+            gait_period_ms,
             document,
         })
+    }
+}
+
+/// `gait.frame_period_ms`: absent means [`DEFAULT_GAIT_PERIOD_MS`]; present, a number of ms in
+/// [`GAIT_PERIOD_RANGE_MS`].
+fn gait_period(r: &Reader, doc: &Value) -> Result<f64, Error> {
+    const FIELD: &str = "gait.frame_period_ms";
+    match doc.get("gait").and_then(|g| g.get("frame_period_ms")) {
+        None | Some(Value::Null) => Ok(DEFAULT_GAIT_PERIOD_MS),
+        Some(v) => match v.as_f64() {
+            Some(ms) if GAIT_PERIOD_RANGE_MS.contains(&ms) => Ok(ms),
+            _ => Err(r.mismatch(
+                FIELD,
+                format!(
+                    "a number of milliseconds from {} to {}",
+                    GAIT_PERIOD_RANGE_MS.start(),
+                    GAIT_PERIOD_RANGE_MS.end()
+                ),
+                v,
+            )),
+        },
     }
 }
 

@@ -57,6 +57,14 @@ fn spec_mismatches_name_the_field() {
             Box::new(|v| v["tracker"]["sha256"] = "00".repeat(32).into()),
         ),
         ("version", Box::new(|v| v["version"] = 2.into())),
+        (
+            "gait.frame_period_ms",
+            Box::new(|v| v["gait"]["frame_period_ms"] = 0.into()),
+        ),
+        (
+            "gait.frame_period_ms",
+            Box::new(|v| v["gait"]["frame_period_ms"] = "25 ms".into()),
+        ),
     ];
     for (field, change) in cases {
         let dir = models_copy("field");
@@ -69,6 +77,20 @@ fn spec_mismatches_name_the_field() {
         assert!(err.to_string().contains(&format!("`{field}`")), "{err}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
+}
+
+#[test]
+fn the_gait_period_is_read_from_the_spec_and_25_ms_when_absent() {
+    let dir = models_copy("period");
+    edit(&dir, |v| v["gait"]["frame_period_ms"] = 40.0.into());
+    let models = Models::load(&dir, &RuntimeOptions::default()).unwrap();
+    assert_eq!(models.spec.gait_period_ms, 40.0);
+    edit(&dir, |v| {
+        v["gait"].as_object_mut().unwrap().remove("frame_period_ms");
+    });
+    let models = Models::load(&dir, &RuntimeOptions::default()).unwrap();
+    assert_eq!(models.spec.gait_period_ms, 25.0);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -58,6 +58,27 @@ pub enum FloatSlice<'a> {
     F32(Cow<'a, [f32]>),
 }
 
+impl Floats<'_> {
+    /// Leg centres `(F, 4)` (`x_r, y_r, x_l, y_l`) as float32 rows; `name` names the argument in
+    /// the error for any other shape.
+    pub fn centre_rows(&self, name: &str) -> PyResult<Vec<[f32; 4]>> {
+        let shape = self.shape();
+        if shape.len() != 2 || shape[1] != 4 {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected shape (F, 4), got {shape:?}"
+            )));
+        }
+        let values: Vec<f32> = match self.slice() {
+            FloatSlice::F32(v) => v.into_owned(),
+            FloatSlice::F64(v) => v.iter().map(|&x| x as f32).collect(),
+        };
+        Ok(values
+            .chunks_exact(4)
+            .map(|r| [r[0], r[1], r[2], r[3]])
+            .collect())
+    }
+}
+
 /// Checks that `shape` is `(F, trailing...)` and returns F.
 pub fn frames_with_trailing(name: &str, shape: &[usize], trailing: &[usize]) -> PyResult<usize> {
     let ok = shape.len() == trailing.len() + 1 && shape[1..] == *trailing;

@@ -338,6 +338,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let b = geom::BoundingBox::default();
     m.add("DEFAULT_BOX", (b.x_min, b.x_max, b.y_min, b.y_max))?;
     m.add("RASTER_SIZE", RASTER_SIZE)?;
+    // a recording without period.txt: its frames are taken to be this far apart (ms)
+    m.add("ASSUMED_PERIOD_MS", analysis::period::LTGAD_DEFAULT_MS)?;
     m.add("GRID_CELLS", GRID_CELLS)?;
     m.add("LEGS", geom::LEGS)?;
     m.add("VALUES_PER_LEG", geom::VALUES_PER_LEG)?;

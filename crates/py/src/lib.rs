@@ -9,6 +9,7 @@ mod conventions;
 mod discover;
 mod errors;
 mod frames;
+mod gait_steps;
 mod locate;
 mod mcap;
 mod recording;
@@ -26,6 +27,7 @@ fn _ltgad(m: &Bound<'_, PyModule>) -> PyResult<()> {
     conventions::register(m)?;
     discover::register(m)?;
     frames::register(m)?;
+    gait_steps::register(m)?;
     mcap::register(m)?;
     recording::register(m)?;
     rules::register(m)?;

@@ -31,12 +31,14 @@ fn segments_to(list: &[Segment]) -> Vec<(usize, usize)> {
 #[pymethods]
 impl Recording {
     /// A recording from arrays: points (F, P, 2) (NaN or (0, 0) rows are no point), centers (F, 4),
-    /// optional gait codes uint8 (F,), inclusive (start, end) segments.
+    /// optional gait codes uint8 (F,), inclusive (start, end) segments, and the time between two
+    /// frames in ms (`period_ms`, 1-10000; None: not stated, readers assume 25 ms).
     #[new]
     #[pyo3(
-        signature = (points, centers, gait=None, segments=None, gait_segments=None, name=String::new()),
-        text_signature = "(points, centers, gait=None, segments=None, gait_segments=None, name='')"
+        signature = (points, centers, gait=None, segments=None, gait_segments=None, name=String::new(), period_ms=None),
+        text_signature = "(points, centers, gait=None, segments=None, gait_segments=None, name='', period_ms=None)"
     )]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         points: Floats<'_>,
         centers: Floats<'_>,
@@ -44,6 +46,7 @@ impl Recording {
         segments: Option<Vec<(usize, usize)>>,
         gait_segments: Option<Vec<(usize, usize)>>,
         name: String,
+        period_ms: Option<f64>,
     ) -> PyResult<Self> {
         let (frames, per_frame) = point_frames("points", &points.shape())?;
         let n = frames_with_trailing("centers", &centers.shape(), &[4])?;
@@ -69,6 +72,7 @@ impl Recording {
         parts.gait = gait.map(|g| g.as_array().to_vec());
         parts.segments = segments_from(segments);
         parts.gait_segments = segments_from(gait_segments);
+        parts.period_ms = period_ms;
         Ok(Recording {
             inner: Inner::from_parts(parts).map_err(invalid)?,
             leg_hits: None,
@@ -79,6 +83,13 @@ impl Recording {
     #[getter]
     fn name(&self) -> &str {
         self.inner.name()
+    }
+
+    /// Time between two frames in ms as the recording states it (its period.txt), or None
+    /// (readers then assume the LTGAD database's 25 ms).
+    #[getter]
+    fn period_ms(&self) -> Option<f64> {
+        self.inner.period_ms()
     }
 
     /// Points float32 (F, P, 2), P the largest point count of any frame, padded with NaN.

@@ -2,7 +2,7 @@
 //! by frame or over a whole recording in batch mode, with its recurrent state readable and
 //! settable. The GIL is released while the models run.
 
-use crate::arrays::{yaw_radians, FloatSlice, Floats};
+use crate::arrays::{yaw_radians, Floats};
 use crate::errors::{unknown_sensor, Raise};
 use crate::locate;
 use crate::recording::Recording;
@@ -343,28 +343,30 @@ impl Tracker {
 
     /// Gait logits (F, 4) float32 of a sequence of centres (F, 4) `x_r, y_r, x_l, y_l` (m,
     /// float32 or float64; the graph runs in float32) from zero state, on this tracker's gait
-    /// graph.
+    /// graph. `period_ms` is the time between two of the centres' frames (1-10000 ms; None: the
+    /// graph's own period, `spec["gait"]["frame_period_ms"]`, one graph step per frame); at any
+    /// other period the graph runs at its own period on centres interpolated between the frames,
+    /// as `track` and `push` do.
+    #[pyo3(signature = (centers, period_ms=None))]
     fn gait_logits<'py>(
         &mut self,
         py: Python<'py>,
         centers: Floats<'py>,
+        period_ms: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let shape = centers.shape();
-        if shape.len() != 2 || shape[1] != 4 {
-            return Err(PyValueError::new_err(format!(
-                "centers: expected shape (F, 4), got {shape:?}"
-            )));
-        }
-        let values: Vec<f32> = match centers.slice() {
-            FloatSlice::F32(v) => v.into_owned(),
-            FloatSlice::F64(v) => v.iter().map(|&x| x as f32).collect(),
+        let period_ms = match period_ms {
+            None => self.pipeline.models().spec.gait_period_ms,
+            Some(ms) => {
+                analysis::FramePeriod::given(ms, "period_ms")
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?
+                    .ms
+            }
         };
-        let c: Vec<[f32; 4]> = values
-            .chunks_exact(4)
-            .map(|r| [r[0], r[1], r[2], r[3]])
-            .collect();
+        let c = centers.centre_rows("centers")?;
         let models = self.pipeline.models_mut();
-        let logits = py.detach(|| models.gait_logits(&c)).map_err(Raise::raise)?;
+        let logits = py
+            .detach(|| models.gait_logits(&c, period_ms))
+            .map_err(Raise::raise)?;
         let n = logits.len();
         let flat: Vec<f32> = logits.into_iter().flatten().collect();
         Ok(PyArray1::from_vec(py, flat).reshape([n, 4])?.into_any())

@@ -93,12 +93,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     })?;
     let rec = &sim.recording;
     let per = rec.frames().div_ceil(threads * 4).max(1);
-    let segments: Vec<Vec<&[[f32; 2]]>> = (0..rec.frames())
+    let period_ms = analysis::FramePeriod::of_recording(rec).ms;
+    let segments: Vec<infer::SegmentFrames> = (0..rec.frames())
         .step_by(per)
-        .map(|s| {
-            (s..(s + per).min(rec.frames()))
+        .map(|s| infer::SegmentFrames {
+            frames: (s..(s + per).min(rec.frames()))
                 .map(|i| rec.frame_points(i))
-                .collect()
+                .collect(),
+            period_ms,
         })
         .collect();
     let t = Instant::now();

@@ -7,6 +7,7 @@ runtime and simulator agree to the millimetre.
 """
 
 from ltgad._ltgad import (
+    ASSUMED_PERIOD_MS,
     DEFAULT_BOX,
     GAIT_STATES,
     GRID_CELLS,
@@ -34,6 +35,7 @@ from ltgad._ltgad import (
     encode_labels,
     find_recordings,
     gait_classes,
+    gait_steps,
     is_no_point,
     mirror,
     rasterize,
@@ -47,6 +49,7 @@ from ltgad._ltgad import (
 )
 
 __all__ = [
+    "ASSUMED_PERIOD_MS",
     "DEFAULT_BOX",
     "GAIT_STATES",
     "GRID_CELLS",
@@ -74,6 +77,7 @@ __all__ = [
     "encode_labels",
     "find_recordings",
     "gait_classes",
+    "gait_steps",
     "is_no_point",
     "mirror",
     "rasterize",

@@ -16,6 +16,7 @@ Shifts = Sequence[int] | npt.NDArray[np.integer]
 
 DEFAULT_BOX: Box
 RASTER_SIZE: int
+ASSUMED_PERIOD_MS: float
 GRID_CELLS: int
 LEGS: int
 VALUES_PER_LEG: int
@@ -62,7 +63,7 @@ class Tracker:
     @property
     def spec(self) -> ModelSpec: ...
     def track(self, recording: Recording, threads: int = 2) -> Track: ...
-    def gait_logits(self, centers: FloatArray) -> npt.NDArray[np.float32]: ...
+    def gait_logits(self, centers: FloatArray, period_ms: float | None = None) -> npt.NDArray[np.float32]: ...
 
 class Recording:
     def __init__(
@@ -73,9 +74,12 @@ class Recording:
         segments: list[tuple[int, int]] | None = None,
         gait_segments: list[tuple[int, int]] | None = None,
         name: str = "",
+        period_ms: float | None = None,
     ) -> None: ...
     @property
     def name(self) -> str: ...
+    @property
+    def period_ms(self) -> float | None: ...
     @property
     def points(self) -> npt.NDArray[np.float32]: ...
     @property
@@ -136,6 +140,13 @@ def is_no_point(points: FloatArray) -> npt.NDArray[np.bool_]:
     """Whether each point of (..., 2) is no point (NaN in either coordinate, or 0,0 padding): bool (...)."""
 def gait_classes(codes: npt.NDArray[np.uint8]) -> npt.NDArray[np.int64]:
     """Class index of each gait file code: 1-4 -> 0-3, 0 (unlabelled) -> -1; other codes raise ValueError."""
+def gait_steps(
+    centers: FloatArray, period_ms: float, graph_period_ms: float = 25.0
+) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.int64]]:
+    """The gait graph's steps for centres (F, 4) whose frames are ``period_ms`` apart, the graph trained
+    at ``graph_period_ms`` (``spec["gait"]["frame_period_ms"]``): ``(steps (S, 4), last (F,))``, ``last[k]``
+    the step whose output frame k gets (the runtime's rule; at the graph's own period, the centres and
+    ``arange(F)``)."""
 def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def read_mcap(path: str | PathLike[str], strict: bool = False) -> McapRecording:
