@@ -100,7 +100,14 @@ fn write(
         total += frame.len();
         let originals = frame.iter().map(|&[x, y]| [f64::from(x), f64::from(y)]);
         lost += geometry.ranges_from_points(&mounting, first_step, originals, &mut ranges);
-        sink.scan(sensor_ms, host_ns, first_step, 1, &ranges, &[])?;
+        sink.scan(&record::ScanValues {
+            sensor_time_ms: sensor_ms,
+            host_time_ns: host_ns,
+            first_step,
+            cluster: 1,
+            ranges_mm: &ranges,
+            intensities: &[],
+        })?;
         // Round trip: the points of the scan against the nearest original point.
         points.clear();
         geometry.points_into(&mounting, first_step, 1, &ranges, &mut points);

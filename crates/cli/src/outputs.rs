@@ -108,14 +108,7 @@ impl Outputs {
     /// driver scan only when the live view is on.
     pub fn recorded_scan(&mut self, scan: &record::RecordedScan) {
         if let Some(r) = &self.recorder {
-            r.scan_values(
-                scan.sensor_time_ms,
-                scan.host_time_ns,
-                scan.first_step,
-                scan.cluster,
-                &scan.ranges_mm,
-                &scan.intensities,
-            );
+            r.scan_values(&scan.values());
         }
         if let Some(v) = self.view.as_mut() {
             v.scan(&scan.to_scan());

@@ -132,15 +132,7 @@ impl LiveView {
             return;
         };
         let channel = channel.clone();
-        let range = scan.range;
-        let data = self.encoder.scan(
-            &geometry,
-            scan.sensor_time_ms,
-            u32::from(range.start),
-            u32::from(range.cluster),
-            &scan.ranges,
-            &scan.intensities,
-        );
+        let data = self.encoder.scan(&geometry, &scan.into());
         channel.log_with_meta(data, log);
     }
 

@@ -72,9 +72,7 @@ fn main() {
         let mut next_flush = common::HOST_START_NS;
         for f in &frames {
             let s = &f.scan;
-            let first = u32::from(s.range.start);
-            sink.scan(s.sensor_time_ms, s.host_time_ns, first, 1, &s.ranges, &[])
-                .unwrap();
+            sink.scan(&s.into()).unwrap();
             sink.prediction(&f.prediction).unwrap();
             if s.host_time_ns >= next_flush {
                 sink.flush().unwrap();
@@ -94,10 +92,7 @@ fn main() {
     let mut sink = McapSink::create(temp.path().join("scans.mcap"), &run, 0, &options).unwrap();
     sink.sensor(&params, &Version::default(), None).unwrap();
     for (i, f) in frames.iter().enumerate() {
-        let s = &f.scan;
-        let first = u32::from(s.range.start);
-        sink.scan(s.sensor_time_ms, s.host_time_ns, first, 1, &s.ranges, &[])
-            .unwrap();
+        sink.scan(&(&f.scan).into()).unwrap();
         if i % hz as usize == 0 {
             sink.flush().unwrap();
         }

@@ -8,6 +8,36 @@ use crate::truth::Truth;
 use geom::{Mounting, ScanGeometry};
 use serde::Serialize;
 
+/// One scan's values as a recording holds them: from `first_step` every `cluster` steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScanValues<'a> {
+    /// Sensor time, ms (the message's stamp).
+    pub sensor_time_ms: u64,
+    /// Host receive time, ns since the UNIX epoch (the message's log time).
+    pub host_time_ns: u64,
+    /// Step of the first value.
+    pub first_step: u32,
+    /// Steps per value (0 counts as 1).
+    pub cluster: u32,
+    /// Ranges in mm; 0 where the sensor reported no distance.
+    pub ranges_mm: &'a [u32],
+    /// Intensities, one per range, or none.
+    pub intensities: &'a [u32],
+}
+
+impl<'a> From<&'a scip::Scan> for ScanValues<'a> {
+    fn from(scan: &'a scip::Scan) -> ScanValues<'a> {
+        ScanValues {
+            sensor_time_ms: scan.sensor_time_ms,
+            host_time_ns: scan.host_time_ns,
+            first_step: u32::from(scan.range.start),
+            cluster: u32::from(scan.range.cluster),
+            ranges_mm: &scan.ranges,
+            intensities: &scan.intensities,
+        }
+    }
+}
+
 /// Serializes messages into one reused buffer; each call returns the bytes of one message.
 #[derive(Debug, Default)]
 pub struct Encoder {
@@ -30,24 +60,9 @@ impl Encoder {
         &self.buffer
     }
 
-    /// `/scan`: values from `first_step` every `cluster` steps, stamped `sensor_time_ms`.
-    pub fn scan(
-        &mut self,
-        geometry: &ScanGeometry,
-        sensor_time_ms: u64,
-        first_step: u32,
-        cluster: u32,
-        ranges_mm: &[u32],
-        intensities: &[u32],
-    ) -> &[u8] {
-        let message = LaserScanOut::new(
-            geometry,
-            sensor_time_ms,
-            first_step,
-            cluster,
-            ranges_mm,
-            intensities,
-        );
+    /// `/scan`: the scan's values, stamped with its sensor time.
+    pub fn scan(&mut self, geometry: &ScanGeometry, scan: &ScanValues) -> &[u8] {
+        let message = LaserScanOut::new(geometry, scan);
         self.json(&message)
     }
 

@@ -8,6 +8,7 @@
 //! streams) or none. The stamp is the sensor's clock.
 
 use crate::channels::{LASER_FRAME, WALKER_FRAME};
+use crate::encode::ScanValues;
 use crate::prediction::{round_to, Leg, Prediction};
 use geom::{Mounting, ScanGeometry};
 use serde::ser::SerializeSeq;
@@ -175,14 +176,15 @@ fn value_step(first_step: u32, cluster: u32, i: usize) -> f64 {
 
 impl<'a> LaserScanOut<'a> {
     /// The message of one scan: values from `first_step` every `cluster` steps.
-    pub(crate) fn new(
-        geometry: &'a ScanGeometry,
-        sensor_time_ms: u64,
-        first_step: u32,
-        cluster: u32,
-        ranges_mm: &'a [u32],
-        intensities: &'a [u32],
-    ) -> LaserScanOut<'a> {
+    pub(crate) fn new(geometry: &'a ScanGeometry, scan: &ScanValues<'a>) -> LaserScanOut<'a> {
+        let ScanValues {
+            sensor_time_ms,
+            first_step,
+            cluster,
+            ranges_mm,
+            intensities,
+            ..
+        } = *scan;
         let last = ranges_mm.len().saturating_sub(1);
         LaserScanOut {
             timestamp: Time::from_ns(sensor_time_ms.saturating_mul(1_000_000)),
@@ -435,12 +437,28 @@ mod tests {
     use super::*;
     use scip::Model;
 
+    fn values(
+        sensor_time_ms: u64,
+        first_step: u32,
+        cluster: u32,
+        ranges: &[u32],
+    ) -> ScanValues<'_> {
+        ScanValues {
+            sensor_time_ms,
+            host_time_ns: 0,
+            first_step,
+            cluster,
+            ranges_mm: ranges,
+            intensities: &[],
+        }
+    }
+
     #[test]
     fn scan_angles_are_first_and_last_value_and_steps_come_back() {
         let g = ScanGeometry::from(&Model::Ubg04lxF01.parameters());
         let ranges = [1000, 19, 5601, 1234];
         for (first, cluster) in [(44, 1), (100, 3), (384, 2)] {
-            let out = LaserScanOut::new(&g, 6_216_486, first, cluster, &ranges, &[]);
+            let out = LaserScanOut::new(&g, &values(6_216_486, first, cluster, &ranges));
             let text = serde_json::to_string(&out).unwrap();
             let back: LaserScan = serde_json::from_str(&text).unwrap();
             assert_eq!(
@@ -459,7 +477,7 @@ mod tests {
             assert_eq!(back.steps(&g), Some((first, cluster)));
         }
         let mut odd: LaserScan = serde_json::from_str(
-            &serde_json::to_string(&LaserScanOut::new(&g, 0, 44, 1, &ranges, &[])).unwrap(),
+            &serde_json::to_string(&LaserScanOut::new(&g, &values(0, 44, 1, &ranges))).unwrap(),
         )
         .unwrap();
         odd.start_angle += 0.001;

@@ -49,7 +49,7 @@ mod sink;
 pub mod truth;
 
 pub use channels::Topic;
-pub use encode::Encoder;
+pub use encode::{Encoder, ScanValues};
 pub use error::RecordError;
 pub use metadata::RunInfo;
 pub use naming::file_name_for;

@@ -8,6 +8,7 @@
 //! [`RecordError::BadMessage`] for a message that does not fit its schema.
 
 use crate::channels::Topic;
+use crate::encode::ScanValues;
 use crate::error::{describe, RecordError};
 use crate::foxglove::{FrameTransform, LaserScan};
 use crate::metadata::{parse_parameters, SENSOR};
@@ -45,6 +46,18 @@ pub struct RecordedScan {
 }
 
 impl RecordedScan {
+    /// Its values, to record again.
+    pub fn values(&self) -> ScanValues<'_> {
+        ScanValues {
+            sensor_time_ms: self.sensor_time_ms,
+            host_time_ns: self.host_time_ns,
+            first_step: self.first_step,
+            cluster: self.cluster,
+            ranges_mm: &self.ranges_mm,
+            intensities: &self.intensities,
+        }
+    }
+
     /// The scan as the driver delivers it, for the pipeline.
     pub fn to_scan(&self) -> Scan {
         let mut scan = Scan::new();

@@ -6,6 +6,7 @@
 //! file keeps what was flushed, [`Recorder::status`] says [`State::Stopped`] with the reason, and
 //! every later call is a no-op, so tracking goes on.
 
+use crate::encode::ScanValues;
 use crate::error::RecordError;
 use crate::metadata::RunInfo;
 use crate::naming::file_name_for;
@@ -204,27 +205,11 @@ impl Recorder {
 
     /// Queues a scan for `/scan`.
     pub fn scan(&self, scan: &Scan) {
-        let range = scan.range;
-        self.scan_values(
-            scan.sensor_time_ms,
-            scan.host_time_ns,
-            u32::from(range.start),
-            u32::from(range.cluster),
-            &scan.ranges,
-            &scan.intensities,
-        );
+        self.scan_values(&scan.into());
     }
 
-    /// Queues a scan given by its values: from `first_step` every `cluster` steps.
-    pub fn scan_values(
-        &self,
-        sensor_time_ms: u64,
-        host_time_ns: u64,
-        first_step: u32,
-        cluster: u32,
-        ranges_mm: &[u32],
-        intensities: &[u32],
-    ) {
+    /// Queues a scan given by its values (e.g. one read back from a recording).
+    pub fn scan_values(&self, scan: &ScanValues) {
         if self.shared.stopped.load(Ordering::Relaxed) {
             return;
         }
@@ -239,12 +224,12 @@ impl Recorder {
             buffer
         };
         self.send(Command::Scan(ScanData {
-            sensor_time_ms,
-            host_time_ns,
-            first_step,
-            cluster,
-            ranges: copy(ranges_mm),
-            intensities: copy(intensities),
+            sensor_time_ms: scan.sensor_time_ms,
+            host_time_ns: scan.host_time_ns,
+            first_step: scan.first_step,
+            cluster: scan.cluster,
+            ranges: copy(scan.ranges_mm),
+            intensities: copy(scan.intensities),
         }));
     }
 
@@ -466,14 +451,14 @@ impl Worker {
             Command::Scan(scan) => {
                 self.rotate_if_due(scan.host_time_ns)?;
                 let sink = self.sink.as_mut().expect("rotation leaves a sink");
-                let result = sink.scan(
-                    scan.sensor_time_ms,
-                    scan.host_time_ns,
-                    scan.first_step,
-                    scan.cluster,
-                    &scan.ranges,
-                    &scan.intensities,
-                );
+                let result = sink.scan(&ScanValues {
+                    sensor_time_ms: scan.sensor_time_ms,
+                    host_time_ns: scan.host_time_ns,
+                    first_step: scan.first_step,
+                    cluster: scan.cluster,
+                    ranges_mm: &scan.ranges,
+                    intensities: &scan.intensities,
+                });
                 self.last_scan_ms = scan.sensor_time_ms;
                 let host = scan.host_time_ns;
                 self.recycle(scan);

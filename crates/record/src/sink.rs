@@ -2,7 +2,7 @@
 //! calling thread. [`crate::Recorder`] runs one on its own thread.
 
 use crate::channels::{Topic, MESSAGE_ENCODING, SCHEMA_ENCODING};
-use crate::encode::Encoder;
+use crate::encode::{Encoder, ScanValues};
 use crate::error::RecordError;
 use crate::metadata::{sensor_fields, RunInfo, MODELS, RUN, SENSOR};
 use crate::naming::rfc3339;
@@ -255,32 +255,16 @@ impl McapSink {
         self.metadata(MODELS, fields)
     }
 
-    /// Writes one scan to `/scan`: values from `first_step` every `cluster` steps, logged at
-    /// `host_time_ns`, stamped with the sensor's `sensor_time_ms`.
-    pub fn scan(
-        &mut self,
-        sensor_time_ms: u64,
-        host_time_ns: u64,
-        first_step: u32,
-        cluster: u32,
-        ranges_mm: &[u32],
-        intensities: &[u32],
-    ) -> Result<(), RecordError> {
+    /// Writes one scan to `/scan`, logged at its host time, stamped with its sensor time.
+    pub fn scan(&mut self, scan: &ScanValues) -> Result<(), RecordError> {
         let geometry = self.geometry.ok_or_else(|| RecordError::Write {
             path: self.out.path.clone(),
             reason: "a scan before the sensor's parameters (call sensor() first)".into(),
         })?;
-        self.start_chunk_if_due(host_time_ns, sensor_time_ms)?;
-        let data = self.encoder.scan(
-            &geometry,
-            sensor_time_ms,
-            first_step,
-            cluster,
-            ranges_mm,
-            intensities,
-        );
+        self.start_chunk_if_due(scan.host_time_ns, scan.sensor_time_ms)?;
+        let data = self.encoder.scan(&geometry, scan);
         self.out
-            .put(Topic::Scan, host_time_ns, sensor_time_ms, data)
+            .put(Topic::Scan, scan.host_time_ns, scan.sensor_time_ms, data)
     }
 
     /// Writes one prediction: `/legs` (the scene), `/legs/track` and `/gait`, logged at the

@@ -22,9 +22,7 @@ fn small_recording(path: &Path) -> (Vec<u8>, Vec<u64>) {
         .unwrap();
     let mut flushed = Vec::new();
     for (i, f) in common::walk(12, 40.0, 0.0, 1).iter().enumerate() {
-        let s = &f.scan;
-        sink.scan(s.sensor_time_ms, s.host_time_ns, 44, 1, &s.ranges, &[])
-            .unwrap();
+        sink.scan(&(&f.scan).into()).unwrap();
         sink.prediction(&f.prediction).unwrap();
         if i % 4 == 3 {
             sink.flush().unwrap();

@@ -333,17 +333,7 @@ fn a_writer_that_never_flushes_still_closes_a_chunk_every_second_of_log_time() {
         .unwrap();
     let frames = common::walk(200, 40.0, 0.0, 5);
     for f in &frames {
-        let s = &f.scan;
-        let (first, cluster) = (u32::from(s.range.start), u32::from(s.range.cluster));
-        sink.scan(
-            s.sensor_time_ms,
-            s.host_time_ns,
-            first,
-            cluster,
-            &s.ranges,
-            &s.intensities,
-        )
-        .unwrap();
+        sink.scan(&(&f.scan).into()).unwrap();
         sink.prediction(&f.prediction).unwrap();
     }
     sink.finish().unwrap();
