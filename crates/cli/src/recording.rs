@@ -1,5 +1,5 @@
-//! What the commands that write recordings share: `--record PATH` and `--split-minutes`,
-//! `--foxglove [HOST:PORT]` and the run's metadata.
+//! What the commands that write recordings share: `--format`, `--record PATH` and
+//! `--split-minutes`, `--foxglove [HOST:PORT]` and the run's metadata.
 
 use anyhow::Context;
 use geom::Mounting;
@@ -7,6 +7,19 @@ use record::{Destination, Recorder, RecorderOptions, RunInfo, State};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Duration;
+
+/// Where the frames of `run` and `replay` go: stdout (`--format`), a recording, the live view.
+#[derive(Debug, Clone, clap::Args)]
+pub struct OutputArgs {
+    /// Output: a status line per second of (recorded) time (text) or one JSON object per scan
+    /// (jsonl).
+    #[arg(long, value_enum, default_value_t = crate::outputs::Format::Text)]
+    pub format: crate::outputs::Format,
+    #[command(flatten)]
+    pub record: RecordArgs,
+    #[command(flatten)]
+    pub live: LiveArgs,
+}
 
 /// `--record PATH` and `--split-minutes N`.
 #[derive(Debug, Clone, clap::Args)]

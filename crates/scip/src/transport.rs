@@ -98,15 +98,22 @@ impl Endpoint {
     /// until its own reply timeout).
     pub fn open(&self, timeout: Duration) -> io::Result<Transport> {
         match self {
+            #[cfg(feature = "serial")]
             Endpoint::Serial { path, baud } => {
                 open_serial(path, *baud, timeout).map(Transport::Serial)
             }
+            #[cfg(not(feature = "serial"))]
+            Endpoint::Serial { path, .. } => Err(io::Error::new(
+                io::ErrorKind::Unsupported,
+                format!("{path}: this build of ltgad-scip has no serial support (feature `serial`)"),
+            )),
             Endpoint::Tcp { host, port } => connect_tcp(host, *port, timeout).map(Transport::Tcp),
         }
     }
 }
 
 /// Opens a serial port (8N1) and drops whatever was buffered before.
+#[cfg(feature = "serial")]
 pub fn open_serial(
     path: &str,
     baud: u32,
@@ -141,6 +148,7 @@ pub fn connect_tcp(host: &str, port: u16, timeout: Duration) -> io::Result<TcpSt
 /// An open transport of either kind.
 pub enum Transport {
     /// A serial port.
+    #[cfg(feature = "serial")]
     Serial(Box<dyn serialport::SerialPort>),
     /// A TCP connection.
     Tcp(TcpStream),
@@ -149,6 +157,7 @@ pub enum Transport {
 impl fmt::Debug for Transport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            #[cfg(feature = "serial")]
             Transport::Serial(p) => write!(f, "Serial({:?})", p.name()),
             Transport::Tcp(s) => write!(f, "Tcp({:?})", s.peer_addr().ok()),
         }
@@ -158,6 +167,7 @@ impl fmt::Debug for Transport {
 impl Read for Transport {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         match self {
+            #[cfg(feature = "serial")]
             Transport::Serial(p) => p.read(buf),
             Transport::Tcp(s) => s.read(buf),
         }
@@ -167,6 +177,7 @@ impl Read for Transport {
 impl Write for Transport {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match self {
+            #[cfg(feature = "serial")]
             Transport::Serial(p) => p.write(buf),
             Transport::Tcp(s) => s.write(buf),
         }
@@ -174,6 +185,7 @@ impl Write for Transport {
 
     fn flush(&mut self) -> io::Result<()> {
         match self {
+            #[cfg(feature = "serial")]
             Transport::Serial(p) => p.flush(),
             Transport::Tcp(s) => s.flush(),
         }

@@ -11,7 +11,7 @@ use crate::live_gait::GaitChannel;
 use crate::models_args::ModelArgs;
 use crate::outputs::{Format, Outputs};
 use crate::presence::Presence;
-use crate::recording::{self, LiveArgs, RecordArgs};
+use crate::recording::{self, OutputArgs};
 use crate::status;
 use anyhow::Context;
 use geom::ScanGeometry;
@@ -33,13 +33,8 @@ pub struct Args {
     /// Replay speed: 1 (real time), N (N times faster) or max (as fast as the pipeline runs).
     #[arg(long, value_name = "1|N|max", default_value = "max")]
     pub speed: Speed,
-    /// Output: a status line per second of replayed time (text) or one JSON object per scan.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
     #[command(flatten)]
-    pub record: RecordArgs,
-    #[command(flatten)]
-    pub live: LiveArgs,
+    pub output: OutputArgs,
 }
 
 /// The slowest replay: a thousandth of real time (slower, and a second of recording takes
@@ -76,7 +71,7 @@ impl std::str::FromStr for Speed {
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     // Before anything is read: a replay that records over its own input loses it.
-    args.record.check(&[&args.file])?;
+    args.output.record.check(&[&args.file])?;
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
     let gait = GaitChannel::new(class_weights, None)?;
@@ -121,12 +116,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         block_when_full: true,
         ..RecorderOptions::default()
     };
-    let recorder = args.record.start(run, options)?;
+    let recorder = args.output.record.start(run, options)?;
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
-    let view = args.live.start(mounting)?;
-    let mut outputs = Outputs::new(recorder, view, gait, args.format);
+    let view = args.output.live.start(mounting)?;
+    let mut outputs = Outputs::new(recorder, view, gait, args.output.format);
     let window = status::shared();
     let counters = scip::Counters::default();
     let mut replay = Replay::default();
@@ -213,7 +208,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         if let Some(g) = &emitted.stride {
                             window.lock().expect("status window").gait = Some(g.parameters);
                         }
-                        if args.format == Format::Text {
+                        if args.output.format == Format::Text {
                             window
                                 .lock()
                                 .expect("status window")

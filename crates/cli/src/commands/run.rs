@@ -13,7 +13,7 @@ use crate::live_run::LiveRun;
 use crate::models_args::ModelArgs;
 pub use crate::outputs::Format;
 use crate::outputs::Outputs;
-use crate::recording::{self, LiveArgs, RecordArgs};
+use crate::recording::{self, OutputArgs};
 use crate::retention::{Limits, Retention};
 use crate::scene::walker_source;
 use crate::sim_truth::TruthFeed;
@@ -95,13 +95,8 @@ pub struct Args {
     /// `channel` field.
     #[arg(long, value_name = "FILE")]
     pub gait_out: Option<std::path::PathBuf>,
-    /// Output: a status line per second (text) or one JSON object per scan (jsonl).
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
     #[command(flatten)]
-    pub record: RecordArgs,
-    #[command(flatten)]
-    pub live: LiveArgs,
+    pub output: OutputArgs,
 }
 
 /// The built-in simulated walker sensor (`model`, walk `seed`), served on an ephemeral loopback
@@ -163,17 +158,18 @@ fn apply_config(args: &mut Args, config: &Config) {
         .ort_lib
         .take()
         .or(config.text("models.ort_lib").map(Into::into));
-    if args.record.record.is_none() {
-        args.record.record = config.text("recording.dir").map(Into::into);
+    if args.output.record.record.is_none() {
+        args.output.record.record = config.text("recording.dir").map(Into::into);
     }
-    args.record.split_minutes = args
+    args.output.record.split_minutes = args
+        .output
         .record
         .split_minutes
         .or(config.number("recording.split_minutes"));
     args.max_gb = args.max_gb.or(config.number("recording.max_gb"));
     args.min_free_gb = args.min_free_gb.or(config.number("recording.min_free_gb"));
-    if args.live.foxglove.is_none() {
-        args.live.foxglove = config.text("live_view.foxglove").filter(|a| !a.is_empty());
+    if args.output.live.foxglove.is_none() {
+        args.output.live.foxglove = config.text("live_view.foxglove").filter(|a| !a.is_empty());
     }
     args.status_every = args.status_every.or(config.number("log.status_every_s"));
     if std::env::var_os("LTGAD_LOG").is_none() {
@@ -246,8 +242,12 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
             (record::metadata::SIMULATED, simulated.to_string()),
         ],
     );
-    let recorder = args.record.start(run, RecorderOptions::default())?;
-    let mut retention = match (&args.record.destination(), args.max_gb, args.min_free_gb) {
+    let recorder = args.output.record.start(run, RecorderOptions::default())?;
+    let mut retention = match (
+        &args.output.record.destination(),
+        args.max_gb,
+        args.min_free_gb,
+    ) {
         (Some(record::Destination::Directory { dir, .. }), max, min)
             if max.is_some() || min.is_some() =>
         {
@@ -261,8 +261,8 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
     if let Some(r) = &recorder {
         r.models(models_fields);
     }
-    let view = args.live.start(mounting)?;
-    let mut outputs = Outputs::new(recorder, view, gait, args.format);
+    let view = args.output.live.start(mounting)?;
+    let mut outputs = Outputs::new(recorder, view, gait, args.output.format);
     if let Some(feed) = truth {
         outputs = outputs.with_truth(feed);
     }
@@ -285,7 +285,7 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
     let window = status::shared();
     window.lock().expect("status window").simulated = simulated;
     let printer_stop = Arc::new(AtomicBool::new(false));
-    let printer = (args.format == Format::Text).then(|| {
+    let printer = (args.output.format == Format::Text).then(|| {
         status::spawn_printer(
             window.clone(),
             reader.counters().clone(),
