@@ -19,6 +19,7 @@ __all__ = [
     "FrameGait",
     "Leg",
     "TrackerState",
+    "FrameLegsAndGait",
     "Track",
     "McapRecording",
     "McapScans",
@@ -90,7 +91,21 @@ class TrackerState(TypedDict):
     gait: list[npt.NDArray[np.float32]]
 
 
-class Track(TypedDict):
+class FrameLegsAndGait(TypedDict):
+    """What ``Track`` and ``McapPredictions`` share: per frame, the legs' confidence and occlusion and the
+    gait phase with its probabilities."""
+
+    confidence: npt.NDArray[np.float32]
+    """(frames, 2) right, left."""
+    occluded: npt.NDArray[np.bool_]
+    """(frames, 2) right, left."""
+    gait_code: npt.NDArray[np.uint8]
+    """(frames,) 1-4 (LDS, LS/RW, RDS, RS/LW), 0 where there is no phase (outside tracking segments)."""
+    probabilities: npt.NDArray[np.float32]
+    """(frames, 4) gait class probabilities."""
+
+
+class Track(FrameLegsAndGait):
     """``Tracker.track``: arrays over all F frames of a recording (NaN, 0 or -1 outside the
     tracking segments)."""
 
@@ -100,14 +115,6 @@ class Track(TypedDict):
     """(F, 4) filtered centres, m."""
     velocities: npt.NDArray[np.float64]
     """(F, 4) filtered velocities, m/s."""
-    confidence: npt.NDArray[np.float32]
-    """(F, 2) right, left."""
-    occluded: npt.NDArray[np.bool_]
-    """(F, 2) right, left."""
-    gait_code: npt.NDArray[np.uint8]
-    """(F,) 1-4, 0 outside segments."""
-    probabilities: npt.NDArray[np.float32]
-    """(F, 4) gait class probabilities."""
     gait_logits: npt.NDArray[np.float32]
     """(F, 4) gait graph logits."""
     segment: npt.NDArray[np.int64]
@@ -127,7 +134,7 @@ class McapScans(TypedDict):
     """(n, max beams) ranges, mm; 0 = no return (and padding past ``beams``)."""
 
 
-class McapPredictions(TypedDict):
+class McapPredictions(FrameLegsAndGait):
     """The recorded predictions (``/legs/track`` with ``/gait``) of an MCAP recording, m frames."""
 
     timestamp_ms: npt.NDArray[np.uint64]
@@ -136,13 +143,6 @@ class McapPredictions(TypedDict):
     latency_us: npt.NDArray[np.uint64]
     legs: npt.NDArray[np.float64]
     """(m, 2, 4) right/left ``x, y, vx, vy``."""
-    confidence: npt.NDArray[np.float32]
-    """(m, 2) right, left."""
-    occluded: npt.NDArray[np.bool_]
-    """(m, 2) right, left."""
-    gait_code: npt.NDArray[np.uint8]
-    probabilities: npt.NDArray[np.float32]
-    """(m, 4)."""
 
 
 class Statistic(TypedDict):
