@@ -105,7 +105,9 @@ impl Endpoint {
             #[cfg(not(feature = "serial"))]
             Endpoint::Serial { path, .. } => Err(io::Error::new(
                 io::ErrorKind::Unsupported,
-                format!("{path}: this build of ltgad-scip has no serial support (feature `serial`)"),
+                format!(
+                    "{path}: this build of ltgad-scip has no serial support (feature `serial`)"
+                ),
             )),
             Endpoint::Tcp { host, port } => connect_tcp(host, *port, timeout).map(Transport::Tcp),
         }
