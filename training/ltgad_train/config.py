@@ -151,10 +151,11 @@ class RunConfig:
     # resample every gait window from its recording's frame period to the gait graph's (25 ms), as the runtime feeds
     # the graph whatever the sensor: the simulated walks are a UBG-04LX-F01's 28 ms frames, the real recordings 25 ms
     gait_clock: bool = False
-    # per-axis ranges of that scale, overriding gait_geometry for one axis: step width (x) and step length (y),
-    # e.g. gait_width=0.4,1.3 reaches the 10 cm bases of narrow-based patients, gait_length=0.3,1.4 shuffling
-    gait_width: tuple[float, ...] = ()
-    gait_length: tuple[float, ...] = ()
+    # per-axis ranges of that scale, overriding gait_geometry for one axis (empty: gait_geometry): step width (x)
+    # and step length (y). The recipe's 0.4-1.3 reaches the 10 cm bases of narrow-based patients, 0.5-1.4 short,
+    # shuffling steps (gait-only LOSO: end to end 77.4 -> 78.9 %, from annotated centres 74.5 -> 77.2 %)
+    gait_width: tuple[float, ...] = (0.4, 1.3)
+    gait_length: tuple[float, ...] = (0.5, 1.4)
     # where the gait stage's training windows come from: name=weight for annotated (real annotated centres),
     # tracked (real centres tracked by this run's tracker) and synthetic (simulated walks); weight 0 leaves a
     # source out (tracked=0 trains the gait stage without a trained tracker)
@@ -185,7 +186,7 @@ PRESETS: dict[str, tuple[str, ...]] = {
         """cnn.head=fc cnn.out_activation=relu tracker.residual=false gait.inputs=absolute data.shift_mode=fixed
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
-        train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0"""
+        train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1"""
     ),
     # every stage for a few steps on a few simulated walks (under a minute): checks an installation or a data
     # folder (add --set data.real=DIR), not a model to use

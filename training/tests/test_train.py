@@ -203,7 +203,7 @@ def test_gait_windows_scale_the_legs_separation_about_their_midpoint() -> None:
     cfg.data.mirror_p = 0.0
     seg = _walk(300)
     plain, y0 = _gait_window(seg, 64, np.random.default_rng(3), cfg, noise=False)
-    cfg.gait_geometry = 0.4
+    cfg.gait_geometry, cfg.gait_width, cfg.gait_length = 0.4, (), ()  # the one range for both axes
     scaled, y1 = _gait_window(seg, 64, np.random.default_rng(3), cfg, noise=False)
     np.testing.assert_array_equal(y0, y1)
     mid = lambda c: (c[:, 0:2] + c[:, 2:4]) / 2  # noqa: E731
@@ -334,6 +334,8 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
         "select_cnn=mean",
         "select=mean",
         "gait_geometry=0.3",
+        "gait_width=0.4,1.3",
+        "gait_length=0.5,1.4",
     ]
     assert to_dict(apply_overrides(RunConfig(), recipe)) == to_dict(RunConfig())
     pretrain = apply_preset(RunConfig(), "pretrain")
@@ -341,6 +343,7 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
     thesis = apply_preset(RunConfig(), "thesis")
     assert (thesis.cnn.head, thesis.cnn.out_activation, thesis.gait.inputs) == ("fc", "relu", "absolute")
     assert not thesis.tracker.residual and thesis.train_gait.max_steps == 10000
+    assert (thesis.gait_geometry, thesis.gait_width, thesis.gait_length) == (0.0, (1.0, 1.0), (1.0, 1.0))
     smoke = apply_preset(RunConfig(), "smoke")
     assert smoke.data.real == "" and smoke.train_cnn.max_steps <= 50
     assert set(PRESETS) == {"pretrain", "thesis", "smoke"}
