@@ -43,16 +43,17 @@ def raster_chunks(points: np.ndarray, chunk: int = CHUNK):
         yield D.rasters(points[i : i + chunk])
 
 
-# the frame period the gait graph is trained at: the real recordings' (the LTGAD database's 40 Hz); exported as
-# model-spec.json's gait.frame_period_ms, by which the runtime steps the graph whatever the sensor's period
-GAIT_PERIOD_MS = 25.0
+# the frame period the gait graph is trained at: the real recordings' (they carry no period.txt, so theirs is the
+# readers' assumed 40 Hz); exported as model-spec.json's gait.frame_period_ms, by which the runtime steps the graph
+# whatever the sensor's period
+GAIT_PERIOD_MS = ltgad.ASSUMED_PERIOD_MS
 
 
 def on_graph_clock(run, centers: np.ndarray, period_ms: float | None, graph_period_ms: float) -> np.ndarray:
     """`run` (the gait graph over a sequence of steps) at the graph's own period, given centres `period_ms` apart
     (None: that period): the runtime's steps (`ltgad.gait_steps`), each frame the output of its last step."""
     c = np.ascontiguousarray(centers, np.float32)
-    if period_ms is None or period_ms == graph_period_ms or len(c) == 0:
+    if period_ms is None or len(c) == 0:
         return run(c)
     steps, last = ltgad.gait_steps(c, period_ms, graph_period_ms)
     return run(steps)[last]

@@ -44,11 +44,6 @@ impl GaitClock {
         }
     }
 
-    /// The graph's period, ms.
-    pub fn period_ms(&self) -> f64 {
-        self.period_ms
-    }
-
     /// Forgets every frame: the next frame is a segment's first and gets one step.
     pub fn reset(&mut self) {
         self.anchor_ms = None;
@@ -72,9 +67,9 @@ impl GaitClock {
             }
         };
         let due = ((time_ms - anchor) / self.period_ms).round() as u64 + 1;
+        let span = time_ms - t_prev;
         for k in self.steps..due {
             let at = anchor + k as f64 * self.period_ms;
-            let span = time_ms - t_prev;
             let w = if span > 0.0 {
                 ((at - t_prev) / span).clamp(0.0, 1.0) as f32
             } else {

@@ -24,15 +24,14 @@ fn gait_steps<'py>(
     graph_period_ms: f64,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let c = centers.centre_rows("centers")?;
-    for (name, ms) in [
-        ("period_ms", period_ms),
-        ("graph_period_ms", graph_period_ms),
-    ] {
-        analysis::FramePeriod::given(ms, name).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    }
-    if !infer::gait_clock::GAIT_PERIOD_RANGE_MS.contains(&graph_period_ms) {
+    analysis::FramePeriod::given(period_ms, "period_ms")
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let range = infer::gait_clock::GAIT_PERIOD_RANGE_MS;
+    if !range.contains(&graph_period_ms) {
         return Err(PyValueError::new_err(format!(
-            "graph_period_ms {graph_period_ms:e}: expected milliseconds from 1 to 1000"
+            "graph_period_ms {graph_period_ms:e}: expected milliseconds from {} to {}",
+            range.start(),
+            range.end()
         )));
     }
     if c.is_empty() {

@@ -12,6 +12,7 @@ use crate::metadata::RunInfo;
 use crate::naming::file_name_for;
 use crate::parameters::GaitParameters;
 use crate::prediction::{DiagnosticEvent, Diagnostics, Latency, Prediction};
+use crate::reader::RecordedScan;
 use crate::sink::{McapSink, SinkOptions};
 use crate::truth::Truth;
 use scip::{Info, Parameters, Scan, Version};
@@ -94,21 +95,11 @@ pub struct Status {
     pub dropped: u64,
 }
 
-/// One scan, owned by the queue.
-struct ScanData {
-    sensor_time_ms: u64,
-    host_time_ns: u64,
-    first_step: u32,
-    cluster: u32,
-    ranges: Vec<u32>,
-    intensities: Vec<u32>,
-}
-
 enum Command {
     Sensor(Box<(Parameters, Version, Option<Info>)>),
     Models(BTreeMap<String, String>),
     Counters(Arc<scip::Counters>),
-    Scan(ScanData),
+    Scan(RecordedScan),
     Prediction(Box<Prediction>),
     GaitParameters(Box<GaitParameters>),
     Truth(Box<Truth>),
@@ -223,12 +214,12 @@ impl Recorder {
             buffer.extend_from_slice(values);
             buffer
         };
-        self.send(Command::Scan(ScanData {
+        self.send(Command::Scan(RecordedScan {
             sensor_time_ms: scan.sensor_time_ms,
             host_time_ns: scan.host_time_ns,
             first_step: scan.first_step,
             cluster: scan.cluster,
-            ranges: copy(scan.ranges_mm),
+            ranges_mm: copy(scan.ranges_mm),
             intensities: copy(scan.intensities),
         }));
     }
@@ -451,14 +442,7 @@ impl Worker {
             Command::Scan(scan) => {
                 self.rotate_if_due(scan.host_time_ns)?;
                 let sink = self.sink.as_mut().expect("rotation leaves a sink");
-                let result = sink.scan(&ScanValues {
-                    sensor_time_ms: scan.sensor_time_ms,
-                    host_time_ns: scan.host_time_ns,
-                    first_step: scan.first_step,
-                    cluster: scan.cluster,
-                    ranges_mm: &scan.ranges,
-                    intensities: &scan.intensities,
-                });
+                let result = sink.scan(&scan.values());
                 self.last_scan_ms = scan.sensor_time_ms;
                 let host = scan.host_time_ns;
                 self.recycle(scan);
@@ -477,8 +461,8 @@ impl Worker {
         Ok(())
     }
 
-    fn recycle(&self, scan: ScanData) {
-        for buffer in [scan.ranges, scan.intensities] {
+    fn recycle(&self, scan: RecordedScan) {
+        for buffer in [scan.ranges_mm, scan.intensities] {
             if buffer.capacity() > 0 {
                 let _ = self.pool.send(buffer);
             }
