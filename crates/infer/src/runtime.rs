@@ -22,7 +22,7 @@
 use crate::Error;
 use ort::environment::Environment;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 /// How to get a suitable ONNX Runtime, shown when none is found.
 pub const RUNTIME_INSTALL_HINT: &str = "ltgad needs ONNX Runtime ≥ 1.31 (API 31). Install it with \
@@ -44,11 +44,22 @@ struct Loaded {
 
 static LOADED: OnceLock<Loaded> = OnceLock::new();
 
+/// Held while a library is being loaded: `ort` allows one environment per process, so two threads
+/// that both found [`LOADED`] empty must not both build one (the second would fail).
+static LOADING: Mutex<()> = Mutex::new(());
+
 /// The process-wide ONNX Runtime environment, loading the library on first use.
 ///
 /// The library can be loaded once per process: later calls return the first one loaded whatever
-/// `options` say.
+/// `options` say. Safe to call from several threads at once: one loads, the others wait for it.
 pub fn environment(options: &RuntimeOptions) -> Result<&'static Environment, Error> {
+    if let Some(loaded) = LOADED.get() {
+        return Ok(&loaded.env);
+    }
+    // A thread that panicked while loading leaves nothing half-made behind: the guard only orders.
+    let _loading = LOADING
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     if let Some(loaded) = LOADED.get() {
         return Ok(&loaded.env);
     }
