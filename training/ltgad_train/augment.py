@@ -91,6 +91,18 @@ def crop(points: np.ndarray, window: tuple[float, ...]) -> np.ndarray:
     return np.where(keep[..., None], points, np.nan).astype(np.float32)
 
 
+def thin_by_range(before: np.ndarray, after: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """`after` (points moved by a shift, (F, P, 2)) with each point that moved away from the laser dropped with
+    probability 1 - r_before / r_after: a laser's points on a shin are spaced by its angular step times the
+    range, so a leg shifted further away keeps as many points as one that far away has (a pixel shift alone
+    keeps its near-range count). Points that moved closer are kept (missing points cannot be made up)."""
+    r0 = np.hypot(before[..., 0], before[..., 1])
+    r1 = np.hypot(after[..., 0], after[..., 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        drop = rng.random(r1.shape) < 1.0 - r0 / r1  # NaN (no point) compares False: stays NaN
+    return np.where(drop[..., None], np.nan, after).astype(np.float32)
+
+
 def quantise_x(points: np.ndarray, step: float) -> np.ndarray:
     """Points with x rounded to multiples of `step` m (the real recordings: 0.01); step 0 = unchanged."""
     if step <= 0:

@@ -96,6 +96,9 @@ class DataConfig:
     dropout_max: float = 0.2  # each point dropped with a probability drawn uniformly from [0, dropout_max]
     crop_p: float = 0.3  # probability of keeping only the points inside `crop` (partial legs at its edges)
     crop: tuple[float, ...] = (-0.25, 0.22, 0.2, 1.0)  # the authors' crop of the real recordings (x0, x1, y0, y1)
+    # thin the points of a leg that a shift moved away from the laser to the count a laser sees that far away
+    # (`augment.thin_by_range`); off: a shifted leg keeps its near-range points
+    range_thinning: bool = False
     quantise_x: float = 0.01  # round synthetic points' x to this step (m); the real recordings use 0.01
 
 

@@ -280,8 +280,10 @@ class FramePool:
         mirror = rng.random(n) < cfg.mirror_p
         pts, cen, _, _ = augment(self.points[idx], self.centers[idx], codes, ones, mirror, zeros, zeros, 0.0)
         rows, cols = random_shifts(cen, rng, cfg)
-        pts, cen, _, _ = augment(pts, cen, codes, ones, ~ones, rows, cols, cfg.shift_margin)
-        return A.perturb(pts, cen, ones, rng, cfg)
+        moved, cen, _, _ = augment(pts, cen, codes, ones, ~ones, rows, cols, cfg.shift_margin)
+        if cfg.range_thinning:
+            moved = A.thin_by_range(pts, moved, rng)
+        return A.perturb(moved, cen, ones, rng, cfg)
 
 
 def frame_batch(pools: list[tuple[FramePool, float]], n: int, rng: np.random.Generator, cfg: DataConfig) -> Batch:
@@ -352,6 +354,8 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
         cfg.shift_margin,
     )
     if variant >= 2:
+        if cfg.range_thinning:
+            pts = A.thin_by_range(seg.points, pts, rng)  # mirroring keeps every point's range
         pts, cen = A.perturb(pts, cen, seg.labelled, rng, cfg, per_frame=False)
     hidden = None if seg.hidden is None else (mirror_legs(seg.hidden) if mirror else seg.hidden)
     return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic, seg.period_ms)

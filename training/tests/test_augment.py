@@ -72,6 +72,27 @@ def test_crop_cuts_partial_legs_and_spares_hidden_ones(rng: np.random.Generator)
     np.testing.assert_array_equal(p, far)
 
 
+def test_a_leg_shifted_away_keeps_the_points_a_laser_sees_that_far(rng: np.random.Generator) -> None:
+    # 400 points on an arc at 0.5 m, shifted 40 px (0.36 m) away from the laser: about 0.5 / 0.86 of them stay
+    angle = np.linspace(-0.1, 0.1, 400)
+    points = np.repeat(np.stack([0.5 * np.sin(angle), 0.5 * np.cos(angle)], -1)[None], 50, 0).astype(np.float32)
+    points[:, -20:] = np.nan  # padding stays padding
+    centers = np.tile(np.array([[-0.05, 0.52, 0.05, 0.52]], np.float32), (50, 1))
+    codes, ones = np.zeros(50, np.uint8), np.ones(50, bool)
+    away, moved, _, _ = D.augment(points, centers, codes, ones, ~ones, np.full(50, -40), np.zeros(50, np.int64), 0.05)
+    thinned = A.thin_by_range(points, away, rng)
+    ratio = np.hypot(points[:, :-20, 0], points[:, :-20, 1]) / np.hypot(away[:, :-20, 0], away[:, :-20, 1])
+    kept = np.isfinite(thinned[..., 0]).sum(1)
+    assert abs(kept.mean() / (380 * ratio.mean()) - 1) < 0.03, kept.mean()
+    assert np.isnan(thinned[:, -20:]).all()
+    kept_points = np.isfinite(thinned[..., 0])
+    np.testing.assert_array_equal(thinned[kept_points], away[kept_points])  # the kept points do not move
+    # shifted towards the laser, nothing is dropped
+    near, back, _, _ = D.augment(away, moved, codes, ones, ~ones, np.full(50, 40), np.zeros(50, np.int64), 0.05)
+    np.testing.assert_allclose(back, centers, atol=1e-5)
+    np.testing.assert_array_equal(np.isnan(A.thin_by_range(away, near, rng)), np.isnan(near))
+
+
 def test_quantised_simulation_matches_the_recordings_steps() -> None:
     cfg = tiny_config().data
     cfg.quantise_x = 0.01
