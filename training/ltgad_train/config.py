@@ -54,6 +54,10 @@ class GaitConfig:
     # absolute: the 4 centres (x_r, y_r, x_l, y_l); relative: (x_l - x_r, y_l - y_r), computed inside the
     # model from the centres, so it does not depend on where in the box the patient walks
     inputs: str = "relative"
+    # per-walk normalisation (relative inputs only; 0 = off): the separation is also given z-scored by its own
+    # mean and spread over the last walk_window graph steps (80 = 2 s at 25 ms), so that the phase does not
+    # hinge on the patient's base width or step length; the window's last steps are a third state tensor
+    walk_window: int = 0
 
 
 @dataclass

@@ -59,6 +59,24 @@ class _StreamGRU(_Stream):
         return self.step(x, (h_in,))
 
 
+class _StreamWalk(_Stream):
+    """Flat-signature wrapper for a gait model with per-walk normalisation: (x, h_in, c_in, walk_in) ->
+    (y, h_out, c_out, walk_out)."""
+
+    def forward(  # type: ignore[override]
+        self, x: torch.Tensor, h_in: torch.Tensor, c_in: torch.Tensor, walk_in: torch.Tensor
+    ) -> tuple[torch.Tensor, ...]:
+        return self.step(x, (h_in, c_in, walk_in))
+
+
+class _StreamWalkGRU(_Stream):
+    """Flat-signature wrapper for a GRU gait model with per-walk normalisation: (x, h_in, walk_in) ->
+    (y, h_out, walk_out)."""
+
+    def forward(self, x: torch.Tensor, h_in: torch.Tensor, walk_in: torch.Tensor) -> tuple[torch.Tensor, ...]:  # type: ignore[override]
+        return self.step(x, (h_in, walk_in))
+
+
 def strip_provenance(model: onnx.ModelProto) -> onnx.ModelProto:
     """Remove what the exporter records about the exporting machine, in place: every node's, value's and
     function's metadata (stack traces with absolute source paths, FX node text, module names) and doc strings.
@@ -104,11 +122,16 @@ def _export_stream(
     model: nn.Module, rnn: nn.RNNBase, example: torch.Tensor, names: tuple[str, str], path: Path, batch_axis: bool
 ) -> dict[str, Any]:
     """Export one stream model with dynamic T; returns its spec entry."""
-    wrapper = (_Stream if isinstance(rnn, nn.LSTM) else _StreamGRU)(model, batch_axis).eval()
-    layers = rnn.num_layers
-    state_shape = [layers, 1, rnn.hidden_size]
-    states = [torch.zeros(state_shape) for _ in _state_names(rnn)]
+    lstm = isinstance(rnn, nn.LSTM)
+    states = [torch.zeros(rnn.num_layers, 1, rnn.hidden_size) for _ in _state_names(rnn)]
     state_names = _state_names(rnn)
+    walk = getattr(model, "walk_window", 0)
+    if walk:  # the per-walk normalisation's history, after the recurrent state
+        states.append(model.walk_state(1))
+        state_names.append(("walk_in", "walk_out"))
+        wrapper = (_StreamWalk if lstm else _StreamWalkGRU)(model, batch_axis).eval()
+    else:
+        wrapper = (_Stream if lstm else _StreamGRU)(model, batch_axis).eval()
     input_names = [names[0]] + [i for i, _ in state_names]
     output_names = [names[1]] + [o for _, o in state_names]
     frames = torch.export.Dim("frames", min=1, max=100_000)
@@ -133,8 +156,8 @@ def _export_stream(
         "input": {"name": names[0], "shape": ["frames", *example.shape[1:]], "dtype": "float32"},
         "output": {"name": names[1], "shape": ["frames", *y.shape[1:]], "dtype": "float32"},
         "state": [
-            {"input": i, "output": o, "shape": state_shape, "dtype": "float32", "initial": "zeros"}
-            for i, o in state_names
+            {"input": i, "output": o, "shape": list(t.shape), "dtype": "float32", "initial": "zeros"}
+            for (i, o), t in zip(state_names, states, strict=True)
         ],
         "parameters": parameter_count(model),
     }
@@ -170,6 +193,11 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
         if b.gait.relative
         else "the four centres, normalised inside the graph"
     )
+    if b.gait.walk_window:
+        gait_spec["input"]["features"] += (
+            f"; with the same separation z-scored by its mean and spread over the last {b.gait.walk_window} graph "
+            "steps (state walk_in/walk_out: per earlier step the separation and 1, zeros before a segment's start)"
+        )
     tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
     box = list(ltgad.DEFAULT_BOX)
     spec = {

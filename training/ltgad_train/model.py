@@ -23,6 +23,8 @@ GRID_VALUES = ltgad.GRID_VALUES  # 7 x 7 cells x 2 legs x (confidence, row offse
 GAIT_CLASSES = len(ltgad.GAIT_STATES)  # LDS, LS/RW, RDS, RS/LW
 
 State = tuple[torch.Tensor, ...]
+# floor (m) of the spread that the per-walk normalisation divides by (a patient standing still has none)
+WALK_MIN_SPREAD = 0.02
 
 
 def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int = 0) -> list[nn.Module]:
@@ -200,8 +202,12 @@ class GaitNet(nn.Module):
         if cfg.inputs not in ("absolute", "relative"):
             raise ValueError(f"gait.inputs must be absolute or relative, got {cfg.inputs!r}")
         self.relative = cfg.inputs == "relative"
+        if cfg.walk_window < 0 or (cfg.walk_window and (not self.relative or cfg.bidirectional)):
+            raise ValueError("gait.walk_window must be 0, or >= 1 with relative, unidirectional inputs")
+        self.walk_window = cfg.walk_window
         n_in = 2 if self.relative else 4
-        self.rnn = _rnn(cfg.cell, n_in, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
+        n_rnn = n_in + (2 if self.walk_window else 0)
+        self.rnn = _rnn(cfg.cell, n_rnn, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
         width = cfg.hidden * (2 if cfg.bidirectional else 1)
         self.head = nn.Linear(width, GAIT_CLASSES) if cfg.head else nn.Identity()
         self.register_buffer("mean", torch.zeros(n_in))
@@ -218,10 +224,35 @@ class GaitNet(nn.Module):
         self.mean.copy_(mean)
         self.std.copy_(std.clamp_min(1e-3))
 
+    def walk_state(self, batch: int) -> torch.Tensor:
+        """The start-of-segment history of the per-walk normalisation: (batch, walk_window - 1, 3) zeros, one row
+        per earlier step (separation x, y and 1 for a step that happened; zeros = none yet)."""
+        return torch.zeros(batch, max(self.walk_window - 1, 0), 3, device=self.mean.device)
+
+    def walk_scores(self, feats: torch.Tensor, history: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, T, 2) separations z-scored by the mean and spread of the last `walk_window` steps (this one
+        included; the spread at least WALK_MIN_SPREAD m), and the history that ends with the last step."""
+        steps = torch.cat([feats, torch.ones_like(feats[..., :1])], -1)  # (B, T, 3)
+        seq = torch.cat([history, steps], 1)  # (B, K - 1 + T, 3)
+        valid = seq[..., 2:3]
+        sums = torch.cat([seq[..., :2] * valid, seq[..., :2] ** 2 * valid, valid], -1).transpose(1, 2)  # (B, 5, ...)
+        kernel = torch.ones(5, 1, self.walk_window, dtype=feats.dtype, device=feats.device)
+        window = nn.functional.conv1d(sums, kernel, groups=5).transpose(1, 2)  # (B, T, 5): sums over K steps
+        n = window[..., 4:5]
+        mean = window[..., 0:2] / n
+        spread = (window[..., 2:4] / n - mean**2).clamp_min(0.0).sqrt().clamp_min(WALK_MIN_SPREAD)
+        return (feats - mean) / spread, seq[:, seq.shape[1] - history.shape[1] :]
+
     def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
-        x = (self.features(centers) - self.mean) / self.std  # (B, T, 4 or 2)
-        y, state = _run(self.rnn, x, state)  # (B, T, hidden * directions)
-        return self.head(y), state
+        feats = self.features(centers)
+        x = (feats - self.mean) / self.std  # (B, T, 4 or 2)
+        if not self.walk_window:
+            y, state = _run(self.rnn, x, state)  # (B, T, hidden * directions)
+            return self.head(y), state
+        history = self.walk_state(centers.shape[0]) if state is None else state[-1]
+        z, history = self.walk_scores(feats, history)
+        y, rnn_state = _run(self.rnn, torch.cat([x, z], -1), None if state is None else state[:-1])
+        return self.head(y), (*rnn_state, history)
 
 
 def parameter_count(module: nn.Module) -> int:

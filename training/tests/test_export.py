@@ -161,3 +161,26 @@ def test_spec_is_valid_json_when_a_metric_has_no_frames(tmp_path: Path) -> None:
 
 def test_shipped_spec_is_valid_json() -> None:
     _strict_json((REPO_ROOT / "models" / "model-spec.json").read_text())
+
+
+def test_per_walk_normalisation_streams_and_ignores_the_walks_scale(tmp_path: Path) -> None:
+    cfg = tiny_config()
+    cfg.gait.inputs, cfg.gait.walk_window = "relative", 16
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    t = np.linspace(0, 12, 120, dtype=np.float32)
+    walk = np.stack([-0.07 + 0 * t, 0.6 + 0.15 * np.sin(t), 0.07 + 0 * t, 0.6 - 0.15 * np.sin(t)], -1)
+    longer = walk.copy()
+    longer[:, [1, 3]] = 0.6 + 2 * (walk[:, [1, 3]] - 0.6)  # steps twice as long, same rhythm
+    g = bundle.gait
+    z = [g.walk_scores(g.features(torch.from_numpy(w)[None]), g.walk_state(1))[0][0].numpy() for w in (walk, longer)]
+    np.testing.assert_allclose(z[0][16:, 1], z[1][16:, 1], atol=1e-4)  # a full window: the same z-scores
+    assert np.abs(z[0][16:, 1]).max() > 1.0  # and they are not a constant
+    spec = export(bundle, to_dict(cfg), tmp_path)
+    assert [s["input"] for s in spec["gait"]["state"]] == ["h_in", "c_in", "walk_in"]
+    assert spec["gait"]["state"][2]["shape"] == [1, 15, 3]
+    runner = OnnxRunner(tmp_path)
+    whole = TorchRunner(bundle).gait(walk)
+    np.testing.assert_allclose(runner.gait(walk), whole, atol=1e-5)
+    frames = [walk[i : i + 1].astype(np.float32) for i in range(len(walk))]
+    np.testing.assert_allclose(runner._stream("gait", frames), whole, atol=1e-5)  # one step at a time, state carried
