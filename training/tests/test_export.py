@@ -6,6 +6,7 @@ import hashlib
 import json
 from pathlib import Path
 
+import ltgad
 import numpy as np
 import onnx
 import pytest
@@ -184,3 +185,6 @@ def test_per_walk_normalisation_streams_and_ignores_the_walks_scale(tmp_path: Pa
     np.testing.assert_allclose(runner.gait(walk), whole, atol=1e-5)
     frames = [walk[i : i + 1].astype(np.float32) for i in range(len(walk))]
     np.testing.assert_allclose(runner._stream("gait", frames), whole, atol=1e-5)  # one step at a time, state carried
+    # the Rust runtime (through the binding) takes the third state tensor from the spec like the other two
+    rust = np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk))
+    np.testing.assert_allclose(rust, whole, atol=1e-4)
