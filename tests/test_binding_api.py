@@ -161,3 +161,19 @@ def test_simulate_documents_every_option_and_none_keeps_the_default():
     assert not np.array_equal(ltgad.simulate(40, seed=3, noise_sigma=0.05).points, base.points)
     with pytest.raises(TypeError, match="bogus"):
         ltgad.simulate(10, bogus=1)
+
+
+def test_simulated_walkers_stand_where_user_distance_says_with_the_points_a_laser_sees_there():
+    def legs(walk) -> tuple[np.ndarray, np.ndarray]:
+        hits = np.asarray(walk.leg_hits, dtype=float)
+        return np.asarray(walk.centers)[:, 1::2].ravel(), hits.ravel()
+
+    near_y, near_hits = legs(ltgad.simulate(400, seed=5, clean=True, user_distance=(0.45, 0.45)))
+    far_y, far_hits = legs(ltgad.simulate(400, seed=5, clean=True, user_distance=(0.85, 0.85)))
+    # the gait centre moves by 0.4 m; the legs swing about it
+    assert abs((far_y.mean() - near_y.mean()) - 0.4) < 0.03, (near_y.mean(), far_y.mean())
+    # points on a shin are spaced by the angular step times the range: about 0.53 times as many at 0.85 m
+    ratio = far_hits[far_hits > 0].mean() / near_hits[near_hits > 0].mean()
+    assert 0.4 < ratio < 0.7, ratio
+    with pytest.raises(ltgad.SimulationError, match="gait.user_distance"):
+        ltgad.simulate(10, user_distance=(0.9, 0.6))

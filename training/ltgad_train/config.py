@@ -84,6 +84,9 @@ class DataConfig:
     synthetic_fraction: float = 0.4  # share of synthetic frames in each training batch
     stance_min: float = 0.6  # simulated stance fraction range (real patients: about 0.68)
     stance_max: float = 0.75
+    # range (m) of the simulated walks' distance of the gait centre from the laser; () = the simulator's default
+    # (0.45-0.70 m); e.g. (0.45, 0.9) adds walkers whose rear leg is far from the laser with few points
+    user_distance: tuple[float, ...] = ()
     # Label offset (m) of simulated walks towards the laser; 0.025 (the simulator's default) is where the
     # real annotations sit (models trained before issue 8 used 0.06)
     centre_offset: float = 0.025

@@ -140,13 +140,15 @@ _SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across
 def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
     """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
     key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which,
-           cfg.quantise_x)  # fmt: skip
+           cfg.quantise_x, tuple(cfg.user_distance))  # fmt: skip
     if key not in _SIMULATED:
         _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
     return _SIMULATED[key]
 
 
 def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str) -> list[Segment]:
+    if cfg.user_distance and len(cfg.user_distance) != 2:
+        raise ValueError(f"data.user_distance must be two distances MIN,MAX (m) or empty, got {cfg.user_distance}")
     out: list[Segment] = []
     rng = np.random.default_rng(seed)
     k = 0
@@ -154,8 +156,9 @@ def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: 
         n = min(frames, cfg.synthetic_chunk)
         stance = float(rng.uniform(cfg.stance_min, cfg.stance_max))
         rec = ltgad.simulate(
-            n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset
-        )
+            n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset,
+            user_distance=tuple(cfg.user_distance) if cfg.user_distance else None,
+        )  # fmt: skip
         name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
         for seg in recording_segments(rec, which, synthetic=True, name=name):
             seg.points = A.quantise_x(seg.points, cfg.quantise_x)  # like the real recordings' 1 cm steps

@@ -214,3 +214,55 @@ fn turn_flags_make_the_walker_turn_as_the_simulator_would() {
     ]);
     assert!(common::failed(&out, 1).contains("turns.angle_deg"));
 }
+
+#[test]
+fn user_distance_puts_the_walker_that_far_from_the_laser() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mean_y = |range: &str| {
+        let dir = tmp.path().join(range);
+        let out = ltgad(&[
+            "dataset",
+            "generate",
+            "--out",
+            dir.to_str().unwrap(),
+            "--frames",
+            "400",
+            "--clean",
+            "--user-distance",
+            range,
+        ]);
+        common::ok(&out);
+        let ys: Vec<f64> = rows(&dir, "centers.csv")
+            .iter()
+            .flat_map(|r| {
+                let v: Vec<f64> = r.split(',').map(|x| x.parse().unwrap()).collect();
+                [v[1], v[3]]
+            })
+            .collect();
+        ys.iter().sum::<f64>() / ys.len() as f64
+    };
+    let (near, far) = (mean_y("0.45,0.45"), mean_y("0.85,0.85"));
+    assert!((far - near - 0.4).abs() < 0.03, "{near} {far}");
+
+    let dir = tmp.path().join("bad");
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--user-distance",
+        "0.5",
+    ]);
+    assert!(common::failed(&out, 2).contains("MIN,MAX"));
+    let out = ltgad(&[
+        "dataset",
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--user-distance",
+        "0.9,0.6",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("gait.user_distance"), "{err}");
+}

@@ -3,7 +3,7 @@
 use crate::errors::{unknown_sensor, Raise};
 use crate::recording::Recording;
 use pyo3::prelude::*;
-use walker::{Settings, TurnOptions};
+use walker::{Settings, Span, TurnOptions};
 
 /// The walker's turns, switched on with their defaults by the first `turn_*` option.
 fn turns(settings: &mut Settings) -> &mut TurnOptions {
@@ -34,6 +34,9 @@ fn turns(settings: &mut Settings) -> &mut TurnOptions {
 /// - `crop_to_box` (bool): keep only the points inside the box, like the real recordings.
 /// - `max_heading_deg` (float, degrees): largest walking direction relative to the walker's
 ///   axis (0: straight behind it).
+/// - `user_distance` ((float, float), m): range from which the walk's distance of the gait
+///   centre from the laser is drawn (the simulator's default 0.45-0.70 m; up to 0.9 m puts the
+///   rear leg near the end of the box, with the few points a laser gives that far).
 /// - The walker's turns (any `turn_*` option turns them on; the others keep their defaults):
 ///   `turn_every_s` (float, s, default 15) from one turn's start to the next, `turn_deg` (float,
 ///   degrees, default 90, positive to the left) heading change of each turn, `turn_s` (float, s,
@@ -48,14 +51,14 @@ fn turns(settings: &mut Settings) -> &mut TurnOptions {
         frames, seed=0, sensor=None, occlusions=false, *, clean=false, stance_fraction=None,
         centre_offset=None, noise_sigma=None, drop_probability=None, trails=None, clutter=None,
         asymmetry=None, cadence_spm=None, cadence_variation=None, margin=None, crop_to_box=None,
-        max_heading_deg=None, turn_every_s=None, turn_deg=None, turn_s=None, turn_first_s=None,
-        turn_alternate=None
+        max_heading_deg=None, user_distance=None, turn_every_s=None, turn_deg=None, turn_s=None,
+        turn_first_s=None, turn_alternate=None
     ),
     text_signature = "(frames, seed=0, sensor=None, occlusions=False, *, clean=False, \
         stance_fraction=None, centre_offset=None, noise_sigma=None, drop_probability=None, \
         trails=None, clutter=None, asymmetry=None, cadence_spm=None, cadence_variation=None, \
-        margin=None, crop_to_box=None, max_heading_deg=None, turn_every_s=None, turn_deg=None, \
-        turn_s=None, turn_first_s=None, turn_alternate=None)"
+        margin=None, crop_to_box=None, max_heading_deg=None, user_distance=None, \
+        turn_every_s=None, turn_deg=None, turn_s=None, turn_first_s=None, turn_alternate=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
@@ -77,6 +80,7 @@ fn simulate(
     margin: Option<f64>,
     crop_to_box: Option<bool>,
     max_heading_deg: Option<f64>,
+    user_distance: Option<(f64, f64)>,
     turn_every_s: Option<f64>,
     turn_deg: Option<f64>,
     turn_s: Option<f64>,
@@ -105,6 +109,7 @@ fn simulate(
         margin,
         crop_to_box,
         max_heading_deg,
+        user_distance: user_distance.map(|(lo, hi)| Span::new(lo, hi)),
         ..Settings::default()
     };
     if let Some(v) = turn_every_s {

@@ -48,6 +48,9 @@ pub struct Settings {
     /// ([`crate::HeadingOptions::max_target_deg`]); 0: the user walks straight behind the
     /// walker, whose stance feet then only drift sideways while it turns.
     pub max_heading_deg: Option<f64>,
+    /// Range of the gait centre's distance from the laser, metres
+    /// ([`crate::GaitOptions::user_distance`]); one distance is drawn per walk.
+    pub user_distance: Option<Span>,
 }
 
 impl Settings {
@@ -87,6 +90,7 @@ impl Settings {
         set(&mut o.crop_to_box, self.crop_to_box);
         set(&mut o.turns, self.turns.clone().map(Some));
         set(&mut o.heading.max_target_deg, self.max_heading_deg);
+        set(&mut o.gait.user_distance, self.user_distance);
         o.validate()?;
         Ok(o)
     }
@@ -135,6 +139,7 @@ mod tests {
             crop_to_box: Some(false),
             turns: Some(TurnOptions::default()),
             max_heading_deg: Some(0.0),
+            user_distance: Some(Span::new(0.6, 0.9)),
         };
         let o = s.options().unwrap();
         assert_eq!((o.frames, o.seed, o.model), (12, 9, Model::Utm30lx));
@@ -153,6 +158,7 @@ mod tests {
         assert!(!o.crop_to_box);
         assert_eq!(o.turns, Some(TurnOptions::default()));
         assert_eq!(o.heading.max_target_deg, 0.0);
+        assert_eq!(o.gait.user_distance, Span::new(0.6, 0.9));
         let off = Settings {
             trails: Some(false),
             clutter: Some(false),
@@ -175,5 +181,12 @@ mod tests {
         .options()
         .unwrap_err();
         assert!(err.to_string().contains("gait.stance_fraction"), "{err}");
+        let err = Settings {
+            user_distance: Some(Span::new(0.9, 0.6)),
+            ..Settings::default()
+        }
+        .options()
+        .unwrap_err();
+        assert!(err.to_string().contains("gait.user_distance"), "{err}");
     }
 }

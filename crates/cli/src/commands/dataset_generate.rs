@@ -8,7 +8,7 @@
 use anyhow::{Context, Result};
 use scip::Model;
 use std::path::PathBuf;
-use walker::{simulate, Options, Settings, TurnOptions};
+use walker::{simulate, Options, Settings, Span, TurnOptions};
 
 /// Options.
 #[derive(Debug, clap::Args)]
@@ -92,6 +92,11 @@ pub struct Args {
     /// directions up to 45° for variety; 0: the user walks straight behind the walker).
     #[arg(long, value_name = "D")]
     pub max_heading_deg: Option<f64>,
+    /// Range of the user's distance from the laser (the gait centre's), metres, as MIN,MAX: one
+    /// distance is drawn per walk (default 0.45,0.70; up to 0.9 the rear leg is near the end of
+    /// the box, with the few points a laser gives that far).
+    #[arg(long, value_name = "MIN,MAX", value_parser = parse_span)]
+    pub user_distance: Option<Span>,
     /// Also write walker_truth.csv: per frame the true shin centres
     /// `x_right,y_right,x_left,y_left` (before the label offset) and the number of laser points on
     /// the right and the left leg (0 = hidden).
@@ -131,6 +136,7 @@ impl Args {
                 }
             }),
             max_heading_deg: self.max_heading_deg,
+            user_distance: self.user_distance,
             ..Settings::default()
         };
         Ok(settings.options()?)
@@ -138,6 +144,21 @@ impl Args {
 }
 
 /// Runs the command.
+/// `MIN,MAX` (two numbers) as a [`Span`]; the simulator checks their order and range.
+fn parse_span(text: &str) -> Result<Span, String> {
+    let number = |part: &str| {
+        part.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("expected MIN,MAX (two numbers, metres), got {text:?}"))
+    };
+    match text.split(',').collect::<Vec<_>>()[..] {
+        [lo, hi] => Ok(Span::new(number(lo)?, number(hi)?)),
+        _ => Err(format!(
+            "expected MIN,MAX (two numbers, metres), got {text:?}"
+        )),
+    }
+}
+
 pub fn run(args: Args) -> Result<()> {
     let options = args.options()?;
     let sim = simulate(&options)?;

@@ -179,6 +179,7 @@ def simulate(
     margin: float | None = None,
     crop_to_box: bool | None = None,
     max_heading_deg: float | None = None,
+    user_distance: tuple[float, float] | None = None,
     turn_every_s: float | None = None,
     turn_deg: float | None = None,
     turn_s: float | None = None,
