@@ -58,6 +58,9 @@ class GaitConfig:
     # mean and spread over the last walk_window graph steps (80 = 2 s at 25 ms), so that the phase does not
     # hinge on the patient's base width or step length; the window's last steps are a third state tensor
     walk_window: int = 0
+    # leg velocities (relative inputs only; 0 = off): each leg's displacement over the last velocity_lag graph
+    # steps (4 = 100 ms at 25 ms), in m/s, as four more inputs; zero until a segment has that many steps
+    velocity_lag: int = 0
 
 
 @dataclass

@@ -59,22 +59,22 @@ class _StreamGRU(_Stream):
         return self.step(x, (h_in,))
 
 
-class _StreamWalk(_Stream):
-    """Flat-signature wrapper for a gait model with per-walk normalisation: (x, h_in, c_in, walk_in) ->
-    (y, h_out, c_out, walk_out)."""
+class _StreamPast(_Stream):
+    """Flat-signature wrapper for a gait model that keeps earlier steps (per-walk normalisation, velocities):
+    (x, h_in, c_in, past_in) -> (y, h_out, c_out, past_out)."""
 
     def forward(  # type: ignore[override]
-        self, x: torch.Tensor, h_in: torch.Tensor, c_in: torch.Tensor, walk_in: torch.Tensor
+        self, x: torch.Tensor, h_in: torch.Tensor, c_in: torch.Tensor, past_in: torch.Tensor
     ) -> tuple[torch.Tensor, ...]:
-        return self.step(x, (h_in, c_in, walk_in))
+        return self.step(x, (h_in, c_in, past_in))
 
 
-class _StreamWalkGRU(_Stream):
-    """Flat-signature wrapper for a GRU gait model with per-walk normalisation: (x, h_in, walk_in) ->
-    (y, h_out, walk_out)."""
+class _StreamPastGRU(_Stream):
+    """Flat-signature wrapper for a GRU gait model that keeps earlier steps: (x, h_in, past_in) ->
+    (y, h_out, past_out)."""
 
-    def forward(self, x: torch.Tensor, h_in: torch.Tensor, walk_in: torch.Tensor) -> tuple[torch.Tensor, ...]:  # type: ignore[override]
-        return self.step(x, (h_in, walk_in))
+    def forward(self, x: torch.Tensor, h_in: torch.Tensor, past_in: torch.Tensor) -> tuple[torch.Tensor, ...]:  # type: ignore[override]
+        return self.step(x, (h_in, past_in))
 
 
 def strip_provenance(model: onnx.ModelProto) -> onnx.ModelProto:
@@ -125,11 +125,10 @@ def _export_stream(
     lstm = isinstance(rnn, nn.LSTM)
     states = [torch.zeros(rnn.num_layers, 1, rnn.hidden_size) for _ in _state_names(rnn)]
     state_names = _state_names(rnn)
-    walk = getattr(model, "walk_window", 0)
-    if walk:  # the per-walk normalisation's history, after the recurrent state
-        states.append(model.walk_state(1))
-        state_names.append(("walk_in", "walk_out"))
-        wrapper = (_StreamWalk if lstm else _StreamWalkGRU)(model, batch_axis).eval()
+    if getattr(model, "past", 0):  # the earlier steps the gait inputs need, after the recurrent state
+        states.append(model.past_state(1))
+        state_names.append(("past_in", "past_out"))
+        wrapper = (_StreamPast if lstm else _StreamPastGRU)(model, batch_axis).eval()
     else:
         wrapper = (_Stream if lstm else _StreamGRU)(model, batch_axis).eval()
     input_names = [names[0]] + [i for i, _ in state_names]
@@ -196,7 +195,17 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     if b.gait.walk_window:
         gait_spec["input"]["features"] += (
             f"; with the same separation z-scored by its mean and spread over the last {b.gait.walk_window} graph "
-            "steps (state walk_in/walk_out: per earlier step the separation and 1, zeros before a segment's start)"
+            "steps"
+        )
+    if b.gait.velocity_lag:
+        gait_spec["input"]["features"] += (
+            f"; with each leg's velocity over the last {b.gait.velocity_lag} graph steps (m/s, zero before a "
+            "segment's start)"
+        )
+    if b.gait.past:
+        gait_spec["input"]["features"] += (
+            f" (state past_in/past_out: the last {b.gait.past} steps' centres and 1 each, zeros before a segment's "
+            "start)"
         )
     tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
     box = list(ltgad.DEFAULT_BOX)

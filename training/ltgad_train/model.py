@@ -25,6 +25,9 @@ GAIT_CLASSES = len(ltgad.GAIT_STATES)  # LDS, LS/RW, RDS, RS/LW
 State = tuple[torch.Tensor, ...]
 # floor (m) of the spread that the per-walk normalisation divides by (a patient standing still has none)
 WALK_MIN_SPREAD = 0.02
+# the graph's step (s) and the speed (m/s) that the leg velocities are divided by (a swing foot: about 1 m/s)
+GAIT_STEP_S = 0.025
+VELOCITY_SCALE = 0.5
 
 
 def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int = 0) -> list[nn.Module]:
@@ -204,9 +207,14 @@ class GaitNet(nn.Module):
         self.relative = cfg.inputs == "relative"
         if cfg.walk_window < 0 or (cfg.walk_window and (not self.relative or cfg.bidirectional)):
             raise ValueError("gait.walk_window must be 0, or >= 1 with relative, unidirectional inputs")
+        if cfg.velocity_lag < 0 or (cfg.velocity_lag and (not self.relative or cfg.bidirectional)):
+            raise ValueError("gait.velocity_lag must be 0, or >= 1 with relative, unidirectional inputs")
         self.walk_window = cfg.walk_window
+        self.velocity_lag = cfg.velocity_lag
+        # earlier steps the streaming state keeps (the `past` state tensor; 0 = none)
+        self.past = max(self.walk_window - 1, self.velocity_lag)
         n_in = 2 if self.relative else 4
-        n_rnn = n_in + (2 if self.walk_window else 0)
+        n_rnn = n_in + (2 if self.walk_window else 0) + (4 if self.velocity_lag else 0)
         self.rnn = _rnn(cfg.cell, n_rnn, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
         width = cfg.hidden * (2 if cfg.bidirectional else 1)
         self.head = nn.Linear(width, GAIT_CLASSES) if cfg.head else nn.Identity()
@@ -224,35 +232,50 @@ class GaitNet(nn.Module):
         self.mean.copy_(mean)
         self.std.copy_(std.clamp_min(1e-3))
 
-    def walk_state(self, batch: int) -> torch.Tensor:
-        """The start-of-segment history of the per-walk normalisation: (batch, walk_window - 1, 3) zeros, one row
-        per earlier step (separation x, y and 1 for a step that happened; zeros = none yet)."""
-        return torch.zeros(batch, max(self.walk_window - 1, 0), 3, device=self.mean.device)
+    def past_state(self, batch: int) -> torch.Tensor:
+        """The start-of-segment history: (batch, past, 5) zeros, one row per earlier step (the four centres and 1
+        for a step that happened; zeros = none yet)."""
+        return torch.zeros(batch, self.past, 5, device=self.mean.device)
 
-    def walk_scores(self, feats: torch.Tensor, history: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, T, 2) separations z-scored by the mean and spread of the last `walk_window` steps (this one
-        included; the spread at least WALK_MIN_SPREAD m), and the history that ends with the last step."""
-        steps = torch.cat([feats, torch.ones_like(feats[..., :1])], -1)  # (B, T, 3)
-        seq = torch.cat([history, steps], 1)  # (B, K - 1 + T, 3)
-        valid = seq[..., 2:3]
-        sums = torch.cat([seq[..., :2] * valid, seq[..., :2] ** 2 * valid, valid], -1).transpose(1, 2)  # (B, 5, ...)
-        kernel = torch.ones(5, 1, self.walk_window, dtype=feats.dtype, device=feats.device)
+    def with_past(self, centers: torch.Tensor, past: torch.Tensor) -> torch.Tensor:
+        """(B, past + T, 5): the history followed by this call's steps, each with its 1."""
+        return torch.cat([past, torch.cat([centers, torch.ones_like(centers[..., :1])], -1)], 1)
+
+    def walk_scores(self, seq: torch.Tensor, steps: int) -> torch.Tensor:
+        """(B, T, 2) separations of the last `steps` rows of `seq` z-scored by the mean and spread of the last
+        `walk_window` steps (this one included; the spread at least WALK_MIN_SPREAD m)."""
+        seq = seq[:, seq.shape[1] - (self.walk_window - 1 + steps) :]
+        valid = seq[..., 4:5]
+        sep = self.features(seq[..., :4])
+        sums = torch.cat([sep * valid, sep**2 * valid, valid], -1).transpose(1, 2)  # (B, 5, K - 1 + T)
+        kernel = torch.ones(5, 1, self.walk_window, dtype=seq.dtype, device=seq.device)
         window = nn.functional.conv1d(sums, kernel, groups=5).transpose(1, 2)  # (B, T, 5): sums over K steps
         n = window[..., 4:5]
         mean = window[..., 0:2] / n
         spread = (window[..., 2:4] / n - mean**2).clamp_min(0.0).sqrt().clamp_min(WALK_MIN_SPREAD)
-        return (feats - mean) / spread, seq[:, seq.shape[1] - history.shape[1] :]
+        return (sep[:, sep.shape[1] - steps :] - mean) / spread
+
+    def velocities(self, seq: torch.Tensor, steps: int) -> torch.Tensor:
+        """(B, T, 4) each leg's displacement over the last `velocity_lag` steps of `seq`'s last `steps` rows,
+        in units of VELOCITY_SCALE m/s; zero where the earlier step is before the segment's start."""
+        now = seq[:, seq.shape[1] - steps :]
+        then = seq[:, seq.shape[1] - steps - self.velocity_lag : seq.shape[1] - self.velocity_lag]
+        scale = self.velocity_lag * GAIT_STEP_S * VELOCITY_SCALE
+        return (now[..., :4] - then[..., :4]) * then[..., 4:5] / scale
 
     def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
         feats = self.features(centers)
         x = (feats - self.mean) / self.std  # (B, T, 4 or 2)
-        if not self.walk_window:
+        if not self.past:
             y, state = _run(self.rnn, x, state)  # (B, T, hidden * directions)
             return self.head(y), state
-        history = self.walk_state(centers.shape[0]) if state is None else state[-1]
-        z, history = self.walk_scores(feats, history)
-        y, rnn_state = _run(self.rnn, torch.cat([x, z], -1), None if state is None else state[:-1])
-        return self.head(y), (*rnn_state, history)
+        past = self.past_state(centers.shape[0]) if state is None else state[-1]
+        seq = self.with_past(centers, past)
+        steps = centers.shape[1]
+        extra = [self.walk_scores(seq, steps)] if self.walk_window else []
+        extra += [self.velocities(seq, steps)] if self.velocity_lag else []
+        y, rnn_state = _run(self.rnn, torch.cat([x, *extra], -1), None if state is None else state[:-1])
+        return self.head(y), (*rnn_state, seq[:, seq.shape[1] - self.past :])
 
 
 def parameter_count(module: nn.Module) -> int:

@@ -174,12 +174,13 @@ def test_per_walk_normalisation_streams_and_ignores_the_walks_scale(tmp_path: Pa
     longer = walk.copy()
     longer[:, [1, 3]] = 0.6 + 2 * (walk[:, [1, 3]] - 0.6)  # steps twice as long, same rhythm
     g = bundle.gait
-    z = [g.walk_scores(g.features(torch.from_numpy(w)[None]), g.walk_state(1))[0][0].numpy() for w in (walk, longer)]
+    seqs = [g.with_past(torch.from_numpy(w)[None], g.past_state(1)) for w in (walk, longer)]
+    z = [g.walk_scores(seq, len(walk))[0].numpy() for seq in seqs]
     np.testing.assert_allclose(z[0][16:, 1], z[1][16:, 1], atol=1e-4)  # a full window: the same z-scores
     assert np.abs(z[0][16:, 1]).max() > 1.0  # and they are not a constant
     spec = export(bundle, to_dict(cfg), tmp_path)
-    assert [s["input"] for s in spec["gait"]["state"]] == ["h_in", "c_in", "walk_in"]
-    assert spec["gait"]["state"][2]["shape"] == [1, 15, 3]
+    assert [s["input"] for s in spec["gait"]["state"]] == ["h_in", "c_in", "past_in"]
+    assert spec["gait"]["state"][2]["shape"] == [1, 15, 5]
     runner = OnnxRunner(tmp_path)
     whole = TorchRunner(bundle).gait(walk)
     np.testing.assert_allclose(runner.gait(walk), whole, atol=1e-5)
@@ -188,3 +189,26 @@ def test_per_walk_normalisation_streams_and_ignores_the_walks_scale(tmp_path: Pa
     # the Rust runtime (through the binding) takes the third state tensor from the spec like the other two
     rust = np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk))
     np.testing.assert_allclose(rust, whole, atol=1e-4)
+
+
+@pytest.mark.parametrize("walk_window", [0, 16])
+def test_leg_velocities_stream_and_read_a_steady_drift(tmp_path: Path, walk_window: int) -> None:
+    cfg = tiny_config()
+    cfg.gait.inputs, cfg.gait.walk_window, cfg.gait.velocity_lag = "relative", walk_window, 4
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    g = bundle.gait
+    t = np.arange(60, dtype=np.float32)
+    walk = np.stack([-0.07 + 0 * t, 0.5 + 0.005 * t, 0.07 + 0 * t, 0.6 - 0.0025 * t], -1)  # +0.2, -0.1 m/s along y
+    v = g.velocities(g.with_past(torch.from_numpy(walk)[None], g.past_state(1)), len(walk))[0].numpy()
+    np.testing.assert_array_equal(v[:4], 0)  # no earlier step yet: nothing measured
+    np.testing.assert_allclose(v[4:], np.tile([0, 0.2 / 0.5, 0, -0.1 / 0.5], (56, 1)), atol=1e-4)
+    spec = export(bundle, to_dict(cfg), tmp_path)
+    assert [s["input"] for s in spec["gait"]["state"]] == ["h_in", "c_in", "past_in"]
+    assert spec["gait"]["state"][2]["shape"] == [1, max(walk_window - 1, 4), 5]
+    assert "velocity over the last 4 graph steps" in spec["gait"]["input"]["features"]
+    whole = TorchRunner(bundle).gait(walk)
+    runner = OnnxRunner(tmp_path)
+    frames = [walk[i : i + 1] for i in range(len(walk))]
+    np.testing.assert_allclose(runner._stream("gait", frames), whole, atol=1e-5)  # one step at a time, state carried
+    np.testing.assert_allclose(np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk)), whole, atol=1e-4)
