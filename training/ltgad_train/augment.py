@@ -103,6 +103,37 @@ def thin_by_range(before: np.ndarray, after: np.ndarray, rng: np.random.Generato
     return np.where(drop[..., None], np.nan, after).astype(np.float32)
 
 
+def stride_apart(
+    points: np.ndarray, centers: np.ndarray, rng: np.random.Generator, p: float, max_m: float, margin: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Longer and shorter steps: in each frame, with probability `p`, the two legs' points and centres are moved
+    apart along y by d ~ U(-max_m, max_m) (the right leg by +d/2, the left by -d/2), so that legs far apart
+    along the walk (one near the laser, one far) are seen with every subject's shins. A point belongs to the
+    leg it is nearer to, within NEAR; others (clutter) stay. Left as it was: a frame with a leg of fewer than 3
+    points (a hidden leg would be moved into view without points), whose legs are or would be within NEAR of
+    each other, or would leave the box (`margin`)."""
+    n = len(points)
+    d = rng.uniform(-max_m, max_m, n) * (rng.random(n) < p)
+    dist = np.stack([np.linalg.norm(points - centers[:, None, 2 * k : 2 * k + 2], axis=-1) for k in (0, 1)], -1)
+    with np.errstate(invalid="ignore"):
+        nearest = np.where(dist[..., 0] <= dist[..., 1], 0, 1)
+        on_leg = np.nanmin(np.where(np.isnan(dist), np.inf, dist), -1) < NEAR
+    moved_c = centers.astype(np.float32).copy()
+    moved_c[:, 1] += d / 2
+    moved_c[:, 3] -= d / 2
+    zeros = np.zeros(n, np.int64)
+    inside = np.asarray(ltgad.shift_keeps_inside(moved_c, zeros, zeros, box=BOX, size=SIZE, margin=margin))
+    def gap(c: np.ndarray) -> np.ndarray:
+        return np.hypot(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1])
+
+    apart = (gap(moved_c) >= NEAR) & (gap(centers) >= NEAR)
+    ok = (d != 0) & inside & apart & (points_near(points, centers) >= 3).all(1)
+    dy = np.where(nearest == 0, d[:, None] / 2, -d[:, None] / 2) * (on_leg & ok[:, None])
+    out = points.astype(np.float32).copy()
+    out[..., 1] += dy.astype(np.float32)
+    return out, np.where(ok[:, None], moved_c, centers).astype(np.float32)
+
+
 def quantise_x(points: np.ndarray, step: float) -> np.ndarray:
     """Points with x rounded to multiples of `step` m (the real recordings: 0.01); step 0 = unchanged."""
     if step <= 0:

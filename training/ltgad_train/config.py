@@ -109,6 +109,10 @@ class DataConfig:
     # thin the points of a leg that a shift moved away from the laser to the count a laser sees that far away
     # (`augment.thin_by_range`); off: a shifted leg keeps its near-range points
     range_thinning: bool = False
+    # CNN frames only: share of frames whose legs are moved apart along the walk by up to stride_m (m, either
+    # way; `augment.stride_apart`): long steps with one leg far from the laser, for every subject's shins
+    stride_p: float = 0.0
+    stride_m: float = 0.2
     quantise_x: float = 0.01  # round synthetic points' x to this step (m); the real recordings use 0.01
 
 

@@ -286,6 +286,8 @@ class FramePool:
         moved, cen, _, _ = augment(pts, cen, codes, ones, ~ones, rows, cols, cfg.shift_margin)
         if cfg.range_thinning:
             moved = A.thin_by_range(pts, moved, rng)
+        if cfg.stride_p > 0:
+            moved, cen = A.stride_apart(moved, cen, rng, cfg.stride_p, cfg.stride_m, cfg.shift_margin)
         return A.perturb(moved, cen, ones, rng, cfg)
 
 

@@ -93,6 +93,29 @@ def test_a_leg_shifted_away_keeps_the_points_a_laser_sees_that_far(rng: np.rando
     np.testing.assert_array_equal(np.isnan(A.thin_by_range(away, near, rng)), np.isnan(near))
 
 
+def test_legs_moved_apart_carry_their_points_and_leave_clutter(rng: np.random.Generator) -> None:
+    right = [[-0.12, 0.50], [-0.10, 0.49], [-0.08, 0.50]]
+    left = [[0.08, 0.50], [0.10, 0.49], [0.12, 0.50]]
+    clutter = [[0.40, 1.10]]
+    points = np.repeat(np.array([right + left + clutter], np.float32), 200, 0)
+    centers = np.tile(np.array([[-0.10, 0.52, 0.10, 0.52]], np.float32), (200, 1))
+    p, c = A.stride_apart(points, centers, rng, 1.0, 0.2, 0.05)
+    d = c[:, 1] - c[:, 3]  # right minus left along y: drawn in [-0.2, 0.2]
+    assert np.abs(d).max() <= 0.2 + 1e-6 and d.min() < -0.15 and d.max() > 0.15
+    np.testing.assert_allclose(c[:, 1] + c[:, 3], 2 * 0.52, atol=1e-6)  # moved symmetrically about the middle
+    np.testing.assert_allclose(c[:, [0, 2]], centers[:, [0, 2]])
+    np.testing.assert_allclose(p[:, :3, 1] - points[:, :3, 1], np.repeat((c[:, 1] - 0.52)[:, None], 3, 1), atol=1e-6)
+    np.testing.assert_allclose(p[:, 3:6, 1] - points[:, 3:6, 1], np.repeat((c[:, 3] - 0.52)[:, None], 3, 1), atol=1e-6)
+    np.testing.assert_array_equal(p[:, 6], points[:, 6])  # not on a leg: stays
+    # a leg with fewer than 3 points (hidden) is not moved into view, and p = 0 changes nothing
+    hidden = points.copy()
+    hidden[:, 4:6] = np.nan
+    np.testing.assert_array_equal(A.stride_apart(hidden, centers, rng, 1.0, 0.2, 0.05)[1], centers)
+    np.testing.assert_array_equal(A.stride_apart(points, centers, rng, 0.0, 0.2, 0.05)[0], points)
+    close = centers + np.array([0.05, 0, -0.05, 0], np.float32)  # 10 cm apart: whose point is whose is unclear
+    np.testing.assert_array_equal(A.stride_apart(points, close, rng, 1.0, 0.2, 0.05)[1], close)
+
+
 def test_quantised_simulation_matches_the_recordings_steps() -> None:
     cfg = tiny_config().data
     cfg.quantise_x = 0.01
