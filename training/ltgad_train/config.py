@@ -60,7 +60,7 @@ class GaitConfig:
     walk_window: int = 0
     # leg velocities (relative inputs only; 0 = off): each leg's displacement over the last velocity_lag graph
     # steps (4 = 100 ms at 25 ms), in m/s, as four more inputs; zero until a segment has that many steps
-    velocity_lag: int = 0
+    velocity_lag: int = 4
 
 
 @dataclass
@@ -200,7 +200,8 @@ PRESETS: dict[str, tuple[str, ...]] = {
     # the thesis's networks and the package's previous defaults: fully connected head with a final ReLU, plain
     # (non-residual) tracker, gait from the absolute centres, +-15 px shifts, no other augmentation
     "thesis": _words(
-        """cnn.head=fc cnn.out_activation=relu tracker.residual=false gait.inputs=absolute data.shift_mode=fixed
+        """cnn.head=fc cnn.out_activation=relu tracker.residual=false gait.inputs=absolute gait.velocity_lag=0
+        data.shift_mode=fixed
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1"""
@@ -252,6 +253,21 @@ def json_safe(obj: object) -> object:
 def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:
     """The configuration as plain JSON-able data."""
     return json.loads(json.dumps(dataclasses.asdict(cfg)))
+
+
+# Fields whose default changed after checkpoints were written without them: a saved configuration that lacks one
+# was trained with this value (the old default), not with today's default.
+SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {"gait": {"velocity_lag": 0}}
+
+
+def saved_config(data: dict[str, typing.Any]) -> dict[str, typing.Any]:
+    """A run configuration read from a checkpoint or config.json, with SAVED_WITHOUT's values for the fields that
+    it predates (so an older checkpoint rebuilds the networks it was trained with)."""
+    out = dict(data)
+    for section, fields in SAVED_WITHOUT.items():
+        if section in out:
+            out[section] = {**fields, **out[section]}
+    return out
 
 
 def from_dict(cls: type, data: dict[str, typing.Any]) -> typing.Any:

@@ -307,12 +307,12 @@ def save_checkpoint(path: Path, bundle: Bundle, config: dict[str, Any], **extra:
 
 def load_checkpoint(path: Path) -> tuple[Bundle, Any, dict[str, Any]]:
     """(bundle, RunConfig, raw checkpoint dict) from a checkpoint written by `save_checkpoint`."""
-    from .config import RunConfig, from_dict
+    from .config import RunConfig, from_dict, saved_config
 
     if not Path(path).is_file():
         raise FileNotFoundError(f"{path}: no such checkpoint")
     ckpt = torch.load(path, map_location="cpu", weights_only=False)
-    cfg = from_dict(RunConfig, ckpt["config"])
+    cfg = from_dict(RunConfig, saved_config(ckpt["config"]))
     bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
     bundle.load_state_dict(ckpt["model"])
     bundle.eval()

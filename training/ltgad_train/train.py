@@ -67,7 +67,13 @@ def fit(
     last = out / f"{name}_last.pt"
     if resume and last.is_file():
         ckpt = torch.load(last, map_location="cpu", weights_only=False)
-        bundle.load_state_dict(ckpt["model"])
+        try:
+            bundle.load_state_dict(ckpt["model"])
+        except RuntimeError as e:
+            raise ValueError(
+                f"{last}: written by a run whose networks differ from this configuration's (resume it with the "
+                f"settings it started with, or remove it to start the {name} stage again): {e}"
+            ) from None
         opt.load_state_dict(ckpt["optimizer"])
         step, elapsed, best, best_step = ckpt["step"], ckpt["elapsed"], ckpt["best"], ckpt["best_step"]
         history, best_state = ckpt["history"], ckpt["best_state"]

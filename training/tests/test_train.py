@@ -149,6 +149,18 @@ def test_checkpoint_carries_its_config(tmp_path: Path) -> None:
     torch.testing.assert_close(loaded.cnn(x), bundle.cnn(x))
 
 
+def test_a_checkpoint_older_than_a_changed_default_rebuilds_the_networks_it_was_trained_with(tmp_path: Path) -> None:
+    cfg = tiny_config()
+    cfg.gait.inputs, cfg.gait.velocity_lag = "relative", 0
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    saved = to_dict(cfg)
+    del saved["gait"]["velocity_lag"]  # written before the field existed (its default then: no velocities)
+    save_checkpoint(tmp_path / "old.pt", bundle, saved)
+    loaded, lcfg, _ = load_checkpoint(tmp_path / "old.pt")
+    assert lcfg.gait.velocity_lag == 0 and loaded.gait.past == 0
+    assert from_dict(type(cfg), {"gait": {}}).gait.velocity_lag == 4  # a new run gets today's default
+
+
 def test_overrides_reject_unknown_fields() -> None:
     cfg = tiny_config()
     for bad, msg in (("cnn.filterz=3", "no field"), ("nope.x=1", "no config section"), ("cnn.filters", "key=value")):
