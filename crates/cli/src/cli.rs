@@ -87,7 +87,7 @@ pub enum DatasetCommand {
     /// Frames, segments and gait-class shares of recordings.
     Info(dataset_info::Args),
     /// Generate a labelled LTGAD recording with the walker simulator.
-    Generate(dataset_generate::Args),
+    Generate(Box<dataset_generate::Args>),
 }
 
 /// `ltgad recording ...`

@@ -58,7 +58,7 @@ pub fn dispatch(command: Command) -> anyhow::Result<()> {
         Command::Sensor(SensorCommand::Info(args)) => sensor::info(args),
         Command::Sensor(SensorCommand::Scan(args)) => sensor::scan(args),
         Command::Dataset(DatasetCommand::Info(args)) => dataset_info::run(args),
-        Command::Dataset(DatasetCommand::Generate(args)) => dataset_generate::run(args),
+        Command::Dataset(DatasetCommand::Generate(args)) => dataset_generate::run(*args),
         Command::Doctor(args) => doctor::run(args),
         Command::Config(ConfigCommand::Show(args)) => config_cmd::show(args),
         Command::Config(ConfigCommand::Check(args)) => config_cmd::check(args),
