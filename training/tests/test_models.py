@@ -33,16 +33,19 @@ def test_files_match_the_spec_sha256(key: str) -> None:
 def test_graphs_keep_the_runtime_contract() -> None:
     assert SPEC["raster"]["box"] == [-0.5, 0.5, 0.2, 1.2] and SPEC["raster"]["size"] == 112
     assert (SPEC["grid"]["cells"], SPEC["grid"]["values_per_cell"], SPEC["grid"]["values"]) == (7, 6, 294)
-    for key, x, x_shape, y, y_shape in (
-        ("tracker", "raster", [1, 112, 112], "grid", [294]),
-        ("gait", "centers", [4], "logits", [4]),
+    # the gait graph keeps its last steps' centres for the leg velocities (`past`, after the recurrent state)
+    past = ["past"] if SPEC["config"]["gait"].get("velocity_lag") or SPEC["config"]["gait"].get("walk_window") else []
+    for key, x, x_shape, y, y_shape, names in (
+        ("tracker", "raster", [1, 112, 112], "grid", [294], ["h", "c"]),
+        ("gait", "centers", [4], "logits", [4], ["h", "c", *past]),
     ):
         graph = onnx.load(str(MODELS / SPEC[key]["file"])).graph
         inputs = {i.name: _dims(i) for i in graph.input}
         outputs = {o.name: _dims(o) for o in graph.output}
         states = SPEC[key]["state"]
-        assert [s["input"] for s in states] == ["h_in", "c_in"] and [s["output"] for s in states] == ["h_out", "c_out"]
-        assert list(inputs) == [x, "h_in", "c_in"] and list(outputs) == [y, "h_out", "c_out"]
+        assert [s["input"] for s in states] == [f"{n}_in" for n in names]
+        assert [s["output"] for s in states] == [f"{n}_out" for n in names]
+        assert list(inputs) == [x, *(f"{n}_in" for n in names)] and list(outputs) == [y, *(f"{n}_out" for n in names)]
         assert inputs[x][1:] == x_shape and outputs[y][1:] == y_shape and isinstance(inputs[x][0], str)
         for s in states:
             assert inputs[s["input"]] == s["shape"] == outputs[s["output"]]
