@@ -6,6 +6,13 @@ use std::path::Path;
 mod common;
 use common::run as ltgad;
 
+/// `ltgad dataset generate --out DIR` with more arguments.
+fn generate(dir: &Path, more: &[&str]) -> std::process::Output {
+    let mut args = vec!["dataset", "generate", "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(more);
+    ltgad(&args)
+}
+
 fn rows(dir: &Path, file: &str) -> Vec<String> {
     let text = std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
     text.lines().map(str::to_owned).collect()
@@ -220,18 +227,10 @@ fn user_distance_puts_the_walker_that_far_from_the_laser() {
     let tmp = tempfile::tempdir().unwrap();
     let mean_y = |range: &str| {
         let dir = tmp.path().join(range);
-        let out = ltgad(&[
-            "dataset",
-            "generate",
-            "--out",
-            dir.to_str().unwrap(),
-            "--frames",
-            "400",
-            "--clean",
-            "--user-distance",
-            range,
-        ]);
-        common::ok(&out);
+        common::ok(&generate(
+            &dir,
+            &["--frames", "400", "--clean", "--user-distance", range],
+        ));
         let ys: Vec<f64> = rows(&dir, "centers.csv")
             .iter()
             .flat_map(|r| {
@@ -245,23 +244,9 @@ fn user_distance_puts_the_walker_that_far_from_the_laser() {
     assert!((far - near - 0.4).abs() < 0.03, "{near} {far}");
 
     let dir = tmp.path().join("bad");
-    let out = ltgad(&[
-        "dataset",
-        "generate",
-        "--out",
-        dir.to_str().unwrap(),
-        "--user-distance",
-        "0.5",
-    ]);
+    let out = generate(&dir, &["--user-distance", "0.5"]);
     assert!(common::failed(&out, 2).contains("MIN,MAX"));
-    let out = ltgad(&[
-        "dataset",
-        "generate",
-        "--out",
-        dir.to_str().unwrap(),
-        "--user-distance",
-        "0.9,0.6",
-    ]);
+    let out = generate(&dir, &["--user-distance", "0.9,0.6"]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("gait.user_distance"), "{err}");
