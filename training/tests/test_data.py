@@ -34,3 +34,16 @@ def test_mirrored_segments_swap_the_hidden_flags_with_the_legs() -> None:
     np.testing.assert_allclose(m.centers[:, 0], -centers[:, 2])  # the right slot holds the mirrored left leg
     np.testing.assert_array_equal(m.hidden, hidden[:, ::-1])
     assert m.gait.tolist() == [3, 4, 1]
+
+
+def test_simulated_training_walks_turn_and_stand_where_the_data_config_says() -> None:
+    cfg = tiny_config().data
+    cfg.synthetic_chunk = 900
+    straight = D.simulate(900, 4242, False, cfg, "gait")[0]
+    cfg.turn_every_s, cfg.user_distance = 10.0, (0.8, 0.8)
+    moved = D.simulate(900, 4242, False, cfg, "gait")[0]
+    stance = float(np.random.default_rng(4242).uniform(cfg.stance_min, cfg.stance_max))
+    direct = ltgad.simulate(900, seed=4242, stance_fraction=stance, centre_offset=cfg.centre_offset,
+                            turn_every_s=10.0, user_distance=(0.8, 0.8))  # fmt: skip
+    np.testing.assert_allclose(moved.centers, np.asarray(direct.centers)[moved.labelled], atol=1e-6)
+    assert abs(moved.centers[:, 1::2].mean() - straight.centers[:, 1::2].mean()) > 0.1
