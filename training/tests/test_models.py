@@ -11,8 +11,9 @@ from pathlib import Path
 import onnx
 import pytest
 
-from ltgad_train.config import REPO_ROOT, resolve_data
+from ltgad_train.config import REPO_ROOT, GaitConfig, resolve_data
 from ltgad_train.evaluate import OnnxRunner, evaluate, load_recordings
+from ltgad_train.model import GaitNet
 
 MODELS = REPO_ROOT / "models"
 SPEC = json.loads((MODELS / "model-spec.json").read_text())
@@ -34,7 +35,7 @@ def test_graphs_keep_the_runtime_contract() -> None:
     assert SPEC["raster"]["box"] == [-0.5, 0.5, 0.2, 1.2] and SPEC["raster"]["size"] == 112
     assert (SPEC["grid"]["cells"], SPEC["grid"]["values_per_cell"], SPEC["grid"]["values"]) == (7, 6, 294)
     # the gait graph keeps its last steps' centres for the leg velocities (`past`, after the recurrent state)
-    past = ["past"] if SPEC["config"]["gait"].get("velocity_lag") or SPEC["config"]["gait"].get("walk_window") else []
+    past = ["past"] if GaitNet(GaitConfig(**SPEC["config"]["gait"])).past else []
     for key, x, x_shape, y, y_shape, names in (
         ("tracker", "raster", [1, 112, 112], "grid", [294], ["h", "c"]),
         ("gait", "centers", [4], "logits", [4], ["h", "c", *past]),

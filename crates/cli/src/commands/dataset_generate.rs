@@ -146,17 +146,10 @@ impl Args {
 /// Runs the command.
 /// `MIN,MAX` (two numbers) as a [`Span`]; the simulator checks their order and range.
 fn parse_span(text: &str) -> Result<Span, String> {
-    let number = |part: &str| {
-        part.trim()
-            .parse::<f64>()
-            .map_err(|_| format!("expected MIN,MAX (two numbers, metres), got {text:?}"))
-    };
-    match text.split(',').collect::<Vec<_>>()[..] {
-        [lo, hi] => Ok(Span::new(number(lo)?, number(hi)?)),
-        _ => Err(format!(
-            "expected MIN,MAX (two numbers, metres), got {text:?}"
-        )),
-    }
+    let parsed = text
+        .split_once(',')
+        .and_then(|(lo, hi)| Some(Span::new(lo.trim().parse().ok()?, hi.trim().parse().ok()?)));
+    parsed.ok_or_else(|| format!("expected MIN,MAX (two numbers, metres), got {text:?}"))
 }
 
 pub fn run(args: Args) -> Result<()> {
