@@ -114,7 +114,8 @@ class DataConfig:
     range_thinning: bool = False
     # CNN frames only: share of frames whose legs are moved apart along the walk by up to stride_m (m, either
     # way; `augment.stride_apart`): long steps with one leg far from the laser, for every subject's shins
-    stride_p: float = 0.0
+    # (LOSO 3.06 -> 3.00 cm, subject 18 4.00 -> 3.73 cm; the pretraining keeps 0, as it was measured)
+    stride_p: float = 0.3
     stride_m: float = 0.2
     quantise_x: float = 0.01  # round synthetic points' x to this step (m); the real recordings use 0.01
 
@@ -201,12 +202,14 @@ def _words(text: str) -> tuple[str, ...]:
 # recipe's staged run (training/scripts/train_shipped.sh: `pretrain`, then the defaults with init_cnn).
 PRESETS: dict[str, tuple[str, ...]] = {
     # the shipped recipe's first step: the CNN alone on simulated walks (it sees no real recording)
-    "pretrain": _words("stages=cnn data.real= train_cnn.lr=1e-3 train_cnn.max_steps=1600 train_cnn.eval_every=200"),
+    "pretrain": _words(
+        "stages=cnn data.real= data.stride_p=0 train_cnn.lr=1e-3 train_cnn.max_steps=1600 train_cnn.eval_every=200"
+    ),
     # the thesis's networks and the package's previous defaults: fully connected head with a final ReLU, plain
     # (non-residual) tracker, gait from the absolute centres, +-15 px shifts, no other augmentation
     "thesis": _words(
         """cnn.head=fc cnn.out_activation=relu tracker.residual=false gait.inputs=absolute gait.velocity_lag=0
-        data.shift_mode=fixed
+        data.shift_mode=fixed data.stride_p=0
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1"""
@@ -262,7 +265,7 @@ def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:
 
 # Fields whose default changed after checkpoints were written without them: a saved configuration that lacks one
 # was trained with this value (the old default), not with today's default.
-SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {"gait": {"velocity_lag": 0}}
+SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {"gait": {"velocity_lag": 0}, "data": {"stride_p": 0.0}}
 
 
 def saved_config(data: dict[str, typing.Any]) -> dict[str, typing.Any]:

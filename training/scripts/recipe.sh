@@ -4,7 +4,8 @@
 # The training package's defaults (training/ltgad_train/config.py) are the recipe's staged run: per-cell
 # convolutional detector head, residual tracker, gait from the legs' relative position; shifts over the whole
 # box, +-5 deg rotations, +-10 % scale, point dropout up to 20 %, the authors' crop on 30 % of the frames, 1 cm
-# quantisation of simulated x, label offset 0.025 m; gait windows with the legs' separation scaled about
+# quantisation of simulated x, label offset 0.025 m, the legs moved apart along the walk by up to 0.2 m on 30 % of
+# the CNN frames (not in the pretraining); gait windows with the legs' separation scaled about
 # their midpoint by 0.4-1.3 across (narrow bases) and 0.5-1.4 along the walk (short steps; gait_width,
 # gait_length). So RECIPE and STAGED add nothing; they stay as the place for a variant.
 # A script's first command, `source "$(dirname "$0")/recipe.sh"`, also sets strict mode and moves to the
