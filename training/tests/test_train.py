@@ -11,9 +11,11 @@ from tiny_models import tiny_config
 
 from ltgad_train import data as D
 from ltgad_train.config import apply_overrides, from_dict, to_dict
+from ltgad_train.fit import fit
+from ltgad_train.gait_stage import _gait_window, gait_mix
 from ltgad_train.losses import class_weights, double_support_loss, gait_loss, grid_loss
 from ltgad_train.model import Bundle, load_checkpoint, save_checkpoint
-from ltgad_train.train import _gait_window, cache, fit, gait_mix, sequence_batch
+from ltgad_train.train import cache, sequence_batch
 
 
 def _losses(step, params, n: int = 30, lr: float = 3e-3) -> list[float]:

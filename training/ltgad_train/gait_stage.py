@@ -1,0 +1,192 @@
+"""The gait stage: the gait network on windows of annotated, tracked and simulated leg-centre sequences."""
+
+from __future__ import annotations
+
+import copy
+import typing
+from pathlib import Path
+
+import ltgad
+import numpy as np
+import torch
+
+from . import data as D
+from .config import RunConfig
+from .evaluate import GAIT_PERIOD_MS, TorchRunner, decode
+from .fit import fit
+from .losses import class_weights, double_support_loss, gait_loss
+from .metrics import gait_summary
+from .model import Bundle
+
+if typing.TYPE_CHECKING:
+    from .train import Data
+
+
+GAIT_SOURCES = ("annotated", "tracked", "synthetic")
+
+
+def gait_mix(text: str) -> dict[str, float]:
+    """``annotated=0.45,tracked=0.35,synthetic=0.2`` -> {source: weight}; unnamed sources get weight 0."""
+    mix = dict.fromkeys(GAIT_SOURCES, 0.0)
+    for item in (i for i in text.split(",") if i.strip()):
+        name, _, value = item.partition("=")
+        if name.strip() not in mix:
+            raise ValueError(f"gait_mix: unknown source {name.strip()!r} (sources: {', '.join(GAIT_SOURCES)})")
+        try:
+            mix[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"gait_mix: {item!r} is not source=weight") from None
+    if any(w < 0 for w in mix.values()) or not any(mix.values()):
+        raise ValueError(f"gait_mix: weights must be >= 0 and not all 0, got {text!r}")
+    return mix
+
+
+def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
+    """The gait stage's own simulated walks (`gait_synthetic_frames`; seeds data.seed + 20000 ...)."""
+    if cfg.gait_synthetic_frames <= 0:
+        return []
+    d = copy.copy(cfg.data)
+    d.synthetic_chunk = cfg.gait_synthetic_chunk
+    if cfg.gait_stance:
+        if len(cfg.gait_stance) != 2:
+            raise ValueError(f"gait_stance: expected min,max, got {cfg.gait_stance}")
+        d.stance_min, d.stance_max = cfg.gait_stance
+    if cfg.gait_turn_every_s > 0:
+        d.turn_every_s = cfg.gait_turn_every_s
+    return D.simulate(cfg.gait_synthetic_frames, cfg.data.seed + 20_000, False, d, "gait")
+
+
+def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, list[D.Segment]]:
+    """Gait training/validation sequences: annotated, tracked (predicted centres) and synthetic."""
+    mix = gait_mix(cfg.gait_mix)
+    real = [s for segs in D.load_real(cfg.data, "gait").values() for s in segs]
+    ann_train, ann_val = D.split_tail(real, cfg.data.val_fraction)
+    runner = TorchRunner(bundle)
+
+    def tracked(segs: list[D.Segment], mirror: bool) -> list[D.Segment]:
+        if mirror and data.real_cache:  # reuse the tracker stage's CNN outputs (original and mirror)
+            res = []
+            for c in data.real_cache:
+                if c.variant <= 1 and c.gait is not None and (c.gait > 0).any():
+                    with torch.no_grad():
+                        grid = bundle.rnn(c.feats.unsqueeze(0))[0].squeeze(0).numpy()
+                    pred = decode(grid).astype(np.float32)
+                    res.append(D.Segment(f"cached#v{c.variant}:0-{len(pred) - 1}", np.zeros((len(pred), 1, 2),
+                               np.float32), pred, c.gait, c.mask.numpy(), None, False))  # fmt: skip
+            return res
+        res = []
+        for s in segs:
+            if not (s.gait > 0).any():
+                continue
+            variants = [s, D.augmented_segment(s, 1, np.random.default_rng(0), cfg.data)] if mirror else [s]
+            for v in variants:
+                pred = decode(runner.track(v.points)).astype(np.float32)
+                res.append(D.Segment(v.name + "#tracked", v.points, pred, v.gait, v.labelled, None, False, v.period_ms))
+        return res
+
+    with_tracked = mix["tracked"] > 0
+    synthetic = [s for s in [*data.syn_train, *gait_synthetic(cfg)] if (s.gait > 0).any()]
+    return {
+        "annotated": ann_train if mix["annotated"] > 0 else [],
+        "tracked": tracked(data.real_train, True) if with_tracked else [],
+        "synthetic": synthetic if mix["synthetic"] > 0 else [],
+        "val_annotated": ann_val,
+        "val_tracked": tracked(data.real_val, False) if with_tracked else [],
+    }
+
+
+def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: RunConfig, noise: bool):
+    """A training window of `length` frames of `seg`: centres (length, 4) and classes (padding -1), mirrored,
+    resampled in time (`gait_tempo`; `gait_clock`: from the segment's period to the graph's), with the legs'
+    separation scaled (`gait_geometry`) and noise."""
+    tempo = 1.0
+    if cfg.gait_tempo > 0:
+        tempo = float(np.exp(rng.uniform(-np.log1p(cfg.gait_tempo), np.log1p(cfg.gait_tempo))))
+    if cfg.gait_clock:  # source frames per graph step
+        tempo *= GAIT_PERIOD_MS / seg.period_ms
+    span = int(np.ceil((length - 1) * tempo)) + 1
+    start = int(rng.integers(0, max(1, len(seg) - span + 1)))
+    c, g = np.asarray(seg.centers[start : start + span]), np.asarray(seg.gait[start : start + span])
+    if tempo != 1.0:
+        at = np.arange(length) * tempo
+        at = at[at <= len(c) - 1]
+        i0 = np.floor(at).astype(int)
+        i1 = np.minimum(i0 + 1, len(c) - 1)
+        a = (at - i0)[:, None]
+        c, g = (1 - a) * c[i0] + a * c[i1], g[np.rint(at).astype(int)]
+    if rng.random() < cfg.data.mirror_p:
+        _, c, g = ltgad.mirror(np.full((len(c), 1, 2), np.nan, np.float32), np.asarray(c, np.float32), g)
+    c = np.asarray(c, np.float32)
+    ranges = [r if r else (1 - cfg.gait_geometry, 1 + cfg.gait_geometry) for r in (cfg.gait_width, cfg.gait_length)]
+    if any(r != (1.0, 1.0) for r in ranges):
+        scale = np.array([rng.uniform(*r) for r in ranges], np.float32)
+        mid, half = (c[:, 0:2] + c[:, 2:4]) / 2, (c[:, 2:4] - c[:, 0:2]) / 2 * scale
+        c = np.concatenate([mid - half, mid + half], 1)
+    if noise:
+        c = c + rng.normal(0.0, cfg.gait_noise, c.shape).astype(np.float32)
+    y = D.gait_classes(np.asarray(g))
+    pad = length - len(c)
+    if pad:
+        c = np.concatenate([c, np.repeat(c[-1:], pad, 0)])
+        y = np.concatenate([y, np.full(pad, -1)])
+    return c, y
+
+
+def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bool) -> dict:
+    """Train the gait model on windows of annotated, tracked and synthetic centre sequences."""
+    seqs = _gait_sequences(bundle, cfg, data)
+    train_keys = [k for k in ("annotated", "tracked", "synthetic") if seqs[k]]
+    if not train_keys:
+        raise ValueError("no gait-labelled sequences to train on")
+    mix = gait_mix(cfg.gait_mix)
+    w = np.array([mix[k] for k in train_keys])
+    # input normalisation from the real centres; from the simulated ones when there is no real recording
+    real_centers = [s.centers[s.gait > 0] for k in train_keys for s in seqs[k] if not s.synthetic]
+    ann = np.concatenate(real_centers or [s.centers for s in seqs[train_keys[0]]])
+    feats = bundle.gait.features(torch.from_numpy(ann))
+    bundle.gait.set_normalisation(feats.mean(0), feats.std(0))
+    labels = np.concatenate([D.gait_classes(s.gait[s.gait > 0]) for k in train_keys for s in seqs[k]])
+    weights = class_weights(torch.from_numpy(labels))
+    st = cfg.train_gait
+
+    def step(rng: np.random.Generator) -> tuple[torch.Tensor, dict[str, float]]:
+        xs, ys = [], []
+        for k in rng.choice(len(train_keys), st.batch, p=w / w.sum()):
+            pool = seqs[train_keys[k]]
+            lengths = np.array([len(s) for s in pool], np.float64)
+            seg = pool[rng.choice(len(pool), p=lengths / lengths.sum())]
+            x, y = _gait_window(seg, st.seq_len, rng, cfg, noise=train_keys[k] == "annotated")
+            xs.append(x)
+            ys.append(y)
+        logits, _ = bundle.gait(torch.from_numpy(np.stack(xs)))
+        labels = torch.from_numpy(np.stack(ys))
+        loss = gait_loss(logits, labels, weights)
+        parts = {}
+        if cfg.gait_ds_loss > 0:
+            ds = double_support_loss(logits, labels, weights)
+            loss = loss + cfg.gait_ds_loss * ds
+            parts["ds"] = float(ds.detach())
+        return loss, {"loss": float(loss.detach()), **parts}
+
+    runner = TorchRunner(bundle)
+
+    def validate() -> tuple[float, dict[str, float]]:
+        info, pred, true = {}, [], []
+        for key in ("val_annotated", "val_tracked"):
+            p, t = [], []
+            for s in seqs[key]:
+                m = s.gait > 0
+                if m.any():
+                    p.append(runner.gait(s.centers, s.period_ms).argmax(-1)[m])
+                    t.append(D.gait_classes(s.gait[m]))
+            if p:
+                info[key + "_acc"] = gait_summary(np.concatenate(p), np.concatenate(t))["accuracy"]
+                pred += p
+                true += t
+        if not pred:
+            return float("nan"), info
+        return 1.0 - gait_summary(np.concatenate(pred), np.concatenate(true))["accuracy"], info
+
+    summary = fit("gait", bundle, bundle.gait, step, validate, st, cfg, out, resume)
+    summary["class_weights"] = weights.tolist()
+    return summary
