@@ -36,6 +36,7 @@
 
 pub mod channels;
 pub mod encode;
+mod entry;
 mod error;
 pub mod foxglove;
 pub mod locate;
@@ -50,12 +51,13 @@ pub mod truth;
 
 pub use channels::Topic;
 pub use encode::{Encoder, ScanValues};
+pub use entry::{Entry, RecordedScan};
 pub use error::RecordError;
 pub use metadata::RunInfo;
 pub use naming::file_name_for;
 pub use parameters::GaitParameters;
 pub use prediction::{DiagnosticEvent, Diagnostics, Gait, Latency, Leg, Legs, Prediction};
-pub use reader::{Entry, Reader, RecordedScan};
+pub use reader::Reader;
 pub use recorder::{Destination, Recorder, RecorderOptions, State, Status};
 pub use sink::{McapSink, SinkOptions};
 pub use truth::Truth;

@@ -9,11 +9,11 @@
 mod worker;
 
 use crate::encode::ScanValues;
+use crate::entry::RecordedScan;
 use crate::error::RecordError;
 use crate::metadata::RunInfo;
 use crate::parameters::GaitParameters;
 use crate::prediction::{DiagnosticEvent, Prediction};
-use crate::reader::RecordedScan;
 use crate::sink::{McapSink, SinkOptions};
 use crate::truth::Truth;
 use scip::{Info, Parameters, Scan, Version};

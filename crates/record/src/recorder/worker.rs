@@ -2,11 +2,11 @@
 //! loop that encodes queued messages, flushes, reports diagnostics and splits files.
 
 use super::{lock, Command, Destination, RecorderOptions, Shared, State};
+use crate::entry::RecordedScan;
 use crate::error::RecordError;
 use crate::metadata::RunInfo;
 use crate::naming::file_name_for;
 use crate::prediction::{DiagnosticEvent, Diagnostics, Latency};
-use crate::reader::RecordedScan;
 use crate::sink::McapSink;
 use scip::{Info, Parameters, Version};
 use std::collections::BTreeMap;
