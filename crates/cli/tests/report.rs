@@ -64,7 +64,7 @@ fn num(v: &Value, path: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "the shipped models read 34.4 % double support on this walk where the labels give 30.0 % (target ±3.5; the gait graph before them: 37.4 %): issue 16, run with --include-ignored"]
+#[ignore = "the shipped models read 34.0 % double support on this walk where the labels give 30.0 % (target ±3.5; the models before them: 34.4 %, the gait graph before those: 37.4 %): issue 16, run with --include-ignored"]
 fn report_json_recovers_the_simulated_gait() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("walk");
@@ -109,8 +109,8 @@ fn report_json_recovers_the_simulated_gait() {
     let s = &walk["summary"];
     let cadence = num(s, "cadence_steps_per_min");
     assert!((cadence - 96.0).abs() <= 2.0, "cadence {cadence}");
-    // The issue's target is 3 percentage points (±3.5 here); the shipped models read 37.1 % on
-    // this walk.
+    // The issue's target is 3 percentage points (±3.5 here); what the shipped models read is in
+    // the test's ignore reason.
     let ds = num(s, "double_support_pct.mean");
     assert!((ds - 30.0).abs() <= 3.5, "double support {ds}");
     let stride = num(s, "stride_time_s.mean");
