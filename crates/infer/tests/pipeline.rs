@@ -1,5 +1,6 @@
 //! The pipeline's contract: state carried and reset as specified, bad scans refused without
-//! side effects, velocities of a leg moving at a known speed.
+//! side effects, velocities of a leg moving at a known speed and
+//! their agreement with the positions reported.
 
 mod common;
 
@@ -186,13 +187,11 @@ fn shin(c: [f64; 2], r: f64, out: &mut Vec<[f64; 2]>) {
     }
 }
 
-#[test]
-#[ignore = "the shipped models read 0.380 m/s (5.0 % low; target 5 %): a tracked leg slows or stalls, up to 5 cm short, for 3-4 frames where it crosses a row boundary of the 7 x 7 grid (y = 0.629 and 0.771 m), the cell it leaves keeping the higher confidence; the models before them read 0.380 m/s too and passed by 0.0002 m/s; issue 16, run with --include-ignored"]
-fn velocity_of_legs_moving_at_a_known_speed() {
-    // Both shins walk away from the walker at 0.4 m/s, 25 ms apart, from y = 0.45 to 0.85 m.
+/// Both shins walking away from the walker at `v` m/s, 25 ms apart, from y = 0.45 m for 40 frames
+/// (to 0.85 m at 0.4 m/s): the pipeline's frames, each checked for visible legs and identity.
+fn walk_away(v: f64) -> Vec<Frame> {
     let mut p = pipeline();
-    let v = 0.4;
-    let mut est = Vec::new();
+    let mut frames = Vec::new();
     for k in 0..40 {
         let t = k as f64 * 25.0;
         let y = 0.45 + v * t / 1000.0;
@@ -208,12 +207,57 @@ fn velocity_of_legs_moving_at_a_known_speed() {
             f.prediction.legs.right.x < 0.0 && f.prediction.legs.left.x > 0.0,
             "identity: {f:?}"
         );
-        est.push((f.prediction.legs.right.vy + f.prediction.legs.left.vy) / 2.0);
+        frames.push(f);
     }
-    let tail = &est[15..];
-    let mean = tail.iter().sum::<f64>() / tail.len() as f64;
+    frames
+}
+
+/// Mean of both legs' reported forward velocity over `frames`.
+fn mean_vy(frames: &[Frame]) -> f64 {
+    let sum: f64 = frames
+        .iter()
+        .map(|f| (f.prediction.legs.right.vy + f.prediction.legs.left.vy) / 2.0)
+        .sum();
+    sum / frames.len() as f64
+}
+
+/// Least-squares slope (m/s) of both legs' mean reported y over `frames`, 25 ms apart.
+fn slope_of_positions(frames: &[Frame]) -> f64 {
+    let n = frames.len() as f64;
+    let t: Vec<f64> = (0..frames.len()).map(|k| k as f64 * 0.025).collect();
+    let y: Vec<f64> = frames
+        .iter()
+        .map(|f| (f.prediction.legs.right.y + f.prediction.legs.left.y) / 2.0)
+        .collect();
+    let (tm, ym) = (t.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let cov: f64 = t.iter().zip(&y).map(|(a, b)| (a - tm) * (b - ym)).sum();
+    let var: f64 = t.iter().map(|a| (a - tm) * (a - tm)).sum();
+    cov / var
+}
+
+#[test]
+#[ignore = "the shipped models read 0.380 m/s (5.0 % low; target 5 %): a tracked leg slows or stalls, up to 5 cm short, for 3-4 frames where it crosses a row boundary of the 7 x 7 grid (y = 0.629 and 0.771 m), the cell it leaves keeping the higher confidence; the models before them read 0.380 m/s too and passed by 0.0002 m/s; issue 16, run with --include-ignored"]
+fn velocity_of_legs_moving_at_a_known_speed() {
+    let v = 0.4;
+    let frames = walk_away(v);
+    let mean = mean_vy(&frames[15..]);
+    assert!((mean - v).abs() <= 0.05 * v, "mean vy {mean} vs {v}");
+}
+
+#[test]
+fn reported_velocity_matches_the_reported_positions() {
+    // Whatever the models' placement error, the velocity a frame reports must be the rate at which
+    // the positions it reports move: the filter's velocity against the slope of its own positions.
+    // Measured with the shipped models: 0.380 m/s reported against a slope of 0.372 m/s (2.2 %).
+    let frames = walk_away(0.4);
+    let tail = &frames[15..];
+    let (mean, slope) = (mean_vy(tail), slope_of_positions(tail));
     assert!(
-        (mean - v).abs() <= 0.05 * v,
-        "mean vy {mean} vs {v}: {est:?}"
+        slope > 0.2,
+        "legs walking away must move away: slope {slope} m/s"
+    );
+    assert!(
+        (mean - slope).abs() <= 0.05 * slope,
+        "mean reported vy {mean} m/s vs the positions' slope {slope} m/s"
     );
 }
