@@ -90,6 +90,9 @@ class DataConfig:
     # range (m) of the simulated walks' distance of the gait centre from the laser; () = the simulator's default
     # (0.45-0.70 m); e.g. (0.45, 0.9) adds walkers whose rear leg is far from the laser with few points
     user_distance: tuple[float, ...] = ()
+    # range (steps/min) from which each simulated walk's mean cadence is drawn; () = the simulator's default
+    # (70-110 steps/min, drawn inside the simulator)
+    cadence: tuple[float, ...] = ()
     # simulated walks with the walker turning (90 degrees left and right by turns, each over 4 s) every this many
     # seconds; 0 = it rolls straight on (the simulator's default)
     turn_every_s: float = 0.0
@@ -186,6 +189,8 @@ class RunConfig:
     gait_synthetic_frames: int = 0
     gait_synthetic_chunk: int = 600
     gait_stance: tuple[float, ...] = ()
+    # their mean cadence range, steps/min (data.cadence for them; empty: data.cadence)
+    gait_cadence: tuple[float, ...] = ()
     # the walker of those walks turns every this many seconds (data.turn_every_s for them; 0 = straight on)
     gait_turn_every_s: float = 0.0
     # weight of the double-support loss: per window, (predicted - annotated share of LDS + RDS frames)^2, the

@@ -140,7 +140,7 @@ _SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across
 def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
     """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
     key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which,
-           cfg.quantise_x, tuple(cfg.user_distance), cfg.turn_every_s)  # fmt: skip
+           cfg.quantise_x, tuple(cfg.user_distance), cfg.turn_every_s, tuple(cfg.cadence))  # fmt: skip
     if key not in _SIMULATED:
         _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
     return _SIMULATED[key]
@@ -149,16 +149,20 @@ def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: s
 def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str) -> list[Segment]:
     if cfg.user_distance and len(cfg.user_distance) != 2:
         raise ValueError(f"data.user_distance must be two distances MIN,MAX (m) or empty, got {cfg.user_distance}")
+    if cfg.cadence and (len(cfg.cadence) != 2 or not 20 <= cfg.cadence[0] <= cfg.cadence[1] <= 200):
+        raise ValueError(f"data.cadence must be MIN,MAX steps/min within 20-200 or empty, got {cfg.cadence}")
     out: list[Segment] = []
     rng = np.random.default_rng(seed)
     k = 0
     while frames > 0:
         n = min(frames, cfg.synthetic_chunk)
         stance = float(rng.uniform(cfg.stance_min, cfg.stance_max))
+        # drawn only when set, so that the default walks keep the random stream they always had
+        cadence = float(rng.uniform(*cfg.cadence)) if cfg.cadence else None
         rec = ltgad.simulate(
             n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset,
             user_distance=tuple(cfg.user_distance) if cfg.user_distance else None,
-            turn_every_s=cfg.turn_every_s if cfg.turn_every_s > 0 else None,
+            turn_every_s=cfg.turn_every_s if cfg.turn_every_s > 0 else None, cadence_spm=cadence,
         )  # fmt: skip
         name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
         for seg in recording_segments(rec, which, synthetic=True, name=name):

@@ -51,6 +51,8 @@ def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
         if len(cfg.gait_stance) != 2:
             raise ValueError(f"gait_stance: expected min,max, got {cfg.gait_stance}")
         d.stance_min, d.stance_max = cfg.gait_stance
+    if cfg.gait_cadence:
+        d.cadence = cfg.gait_cadence
     if cfg.gait_turn_every_s > 0:
         d.turn_every_s = cfg.gait_turn_every_s
     return D.simulate(cfg.gait_synthetic_frames, cfg.data.seed + 20_000, False, d, "gait")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ltgad
 import numpy as np
+import pytest
 from tiny_models import tiny_config
 
 from ltgad_train import data as D
@@ -47,3 +48,22 @@ def test_simulated_training_walks_turn_and_stand_where_the_data_config_says() ->
                             turn_every_s=10.0, user_distance=(0.8, 0.8))  # fmt: skip
     np.testing.assert_allclose(moved.centers, np.asarray(direct.centers)[moved.labelled], atol=1e-6)
     assert abs(moved.centers[:, 1::2].mean() - straight.centers[:, 1::2].mean()) > 0.1
+
+
+def test_simulated_walks_take_their_cadence_from_the_data_config() -> None:
+    cfg = tiny_config().data
+    cfg.synthetic_chunk = 900
+    default = D.simulate(900, 4343, False, cfg, "gait")[0]
+    cfg.cadence = (50.0, 50.0)
+    slow = D.simulate(900, 4343, False, cfg, "gait")[0]
+    rng = np.random.default_rng(4343)
+    stance = float(rng.uniform(cfg.stance_min, cfg.stance_max))
+    assert float(rng.uniform(50.0, 50.0)) == 50.0
+    direct = ltgad.simulate(900, seed=4343, stance_fraction=stance, centre_offset=cfg.centre_offset, cadence_spm=50.0)
+    np.testing.assert_allclose(slow.centers, np.asarray(direct.centers)[slow.labelled], atol=1e-6)
+    # a 50 steps/min walk changes phase less often than the simulator's default 70-110 steps/min
+    changes = [int((np.diff(s.gait.astype(int)) != 0).sum()) for s in (slow, default)]
+    assert changes[0] < changes[1], changes
+    cfg.cadence = (50.0,)
+    with pytest.raises(ValueError, match="data.cadence"):
+        D.simulate(900, 4343, False, cfg, "gait")
