@@ -29,6 +29,9 @@ class CNNConfig:
     # global max (translation-equivariant: the same weights at every cell)
     head: str = "conv"
     head_hidden: int = 64  # channels of the conv head's hidden 1x1 layer
+    # the second conv (f -> f, 3 x 3 at 56 x 56, 46 % of the tracker's multiply-adds): full | separable (a
+    # depthwise 3 x 3 then a pointwise 1 x 1: the same receptive field and alignment, 7.2 -> 1.3 M multiply-adds)
+    conv2: str = "full"
 
 
 @dataclass

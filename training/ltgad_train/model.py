@@ -34,6 +34,15 @@ def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int 
     return [nn.Conv2d(cin, cout, kernel, stride, padding), nn.BatchNorm2d(cout), nn.ReLU()]
 
 
+def _conv2(f: int, kind: str) -> list[nn.Module]:
+    """The aligned layout's second conv block: a full 3 x 3 conv, or a depthwise 3 x 3 + pointwise 1 x 1."""
+    if kind == "full":
+        return _conv_block(f, f, 3, padding=1)
+    if kind == "separable":  # the BatchNorm follows the pointwise conv, so export folds it there
+        return [nn.Conv2d(f, f, 3, 1, 1, groups=f), nn.Conv2d(f, f, 1), nn.BatchNorm2d(f), nn.ReLU()]
+    raise ValueError(f"cnn.conv2 must be full or separable, got {kind!r}")
+
+
 class CNN(nn.Module):
     """Thesis CNN: 7 conv+BN+ReLU layers, two max-pools, two linear layers.
 
@@ -48,7 +57,7 @@ class CNN(nn.Module):
             # cell (i, j) (stride 16 px, receptive field 81 px), so one per-cell head fits every cell
             self.features = nn.Sequential(
                 *_conv_block(1, f, 7, stride=2, padding=3),  # (N, f, 56, 56)
-                *_conv_block(f, f, 3, padding=1),  # (N, f, 56, 56)
+                *_conv2(f, cfg.conv2),  # (N, f, 56, 56)
                 nn.MaxPool2d(2),  # (N, f, 28, 28)
                 *_conv_block(f, f, 3, padding=1),
                 *_conv_block(f, f, 3, padding=1),
@@ -74,6 +83,8 @@ class CNN(nn.Module):
             raise ValueError(f"cnn.out_activation must be relu or none, got {cfg.out_activation!r}")
         out = nn.ReLU() if cfg.out_activation == "relu" else nn.Identity()
         if cfg.head == "fc":
+            if cfg.conv2 != "full":
+                raise ValueError(f"cnn.conv2={cfg.conv2!r} needs cnn.head=conv (the thesis's layout has no such option)")
             self.head: nn.Module = nn.Sequential(
                 nn.Flatten(),  # (N, f * 49)
                 nn.Linear(f * 49, cfg.hidden),

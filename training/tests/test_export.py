@@ -212,3 +212,45 @@ def test_leg_velocities_stream_and_read_a_steady_drift(tmp_path: Path, walk_wind
     frames = [walk[i : i + 1] for i in range(len(walk))]
     np.testing.assert_allclose(runner._stream("gait", frames), whole, atol=1e-5)  # one step at a time, state carried
     np.testing.assert_allclose(np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk)), whole, atol=1e-4)
+
+
+def _conv_multiply_adds(cnn: torch.nn.Module) -> int:
+    """Multiply-adds of the convolutions of `cnn.features` on one 112 x 112 raster."""
+    total, x = 0, torch.zeros(1, 1, 112, 112)
+    for layer in cnn.features:
+        y = layer(x)
+        if isinstance(layer, torch.nn.Conv2d):
+            k = layer.kernel_size[0] * layer.kernel_size[1]
+            total += y.numel() * layer.in_channels // layer.groups * k
+        x = y
+    return total
+
+
+def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_path: Path) -> None:
+    from onnxruntime import InferenceSession
+
+    from ltgad_train.config import CNNConfig
+    from ltgad_train.model import CNN
+
+    torch.manual_seed(0)
+    full, sep = CNN(CNNConfig()).eval(), CNN(CNNConfig(conv2="separable")).eval()
+    macs = _conv_multiply_adds(full), _conv_multiply_adds(sep)
+    assert 15.5e6 < macs[0] < 16.5e6 and macs[0] - macs[1] > 5.5e6, macs  # conv 2: 7.2 -> 1.3 M
+    x = (torch.rand(3, 1, 112, 112) > 0.98).float()
+    with torch.no_grad():
+        for m in sep.modules():  # running statistics other than the identity, so folding has work to do
+            if isinstance(m, torch.nn.BatchNorm2d):
+                m.running_mean.uniform_(-0.5, 0.5)
+                m.running_var.uniform_(0.5, 2.0)
+        before = sep(x)
+        folded = sep.fold_batchnorm()
+        assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in folded.modules())
+        torch.testing.assert_close(folded(x), before, atol=1e-5, rtol=1e-5)
+    path = tmp_path / "cnn.onnx"
+    torch.onnx.export(folded, x[:1], path, dynamo=False, input_names=["raster"])
+    out = InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"raster": x[:1].numpy()})[0]
+    np.testing.assert_allclose(out, before[:1].numpy(), atol=1e-4)
+    with pytest.raises(ValueError, match="cnn.conv2"):
+        CNN(CNNConfig(conv2="depthwise"))
+    with pytest.raises(ValueError, match="cnn.conv2"):
+        CNN(CNNConfig(conv2="separable", head="fc"))
