@@ -10,13 +10,31 @@ import pytest
 def test_analyse_gives_the_numbers_of_ltgad_report_json(tmp_path, ltgad_bin):
     walk = tmp_path / "walk"
     subprocess.run(
-        [ltgad_bin, "dataset", "generate", "--out", walk, "--frames", "900", "--seed", "5",
-         "--cadence", "90", "--cadence-variation", "0", "--max-heading-deg", "0"],
-        check=True, capture_output=True,
+        [
+            ltgad_bin,
+            "dataset",
+            "generate",
+            "--out",
+            walk,
+            "--frames",
+            "900",
+            "--seed",
+            "5",
+            "--cadence",
+            "90",
+            "--cadence-variation",
+            "0",
+            "--max-heading-deg",
+            "0",
+        ],
+        check=True,
+        capture_output=True,
     )
     out = subprocess.run(
         [ltgad_bin, "report", "--json", "--threads", "2", "--data", walk],
-        check=True, capture_output=True, text=True,
+        check=True,
+        capture_output=True,
+        text=True,
     )
     cli = json.loads(out.stdout)
     result = ltgad.analyse(data=[walk], threads=2)
@@ -43,16 +61,32 @@ def test_analyse_gives_the_numbers_of_ltgad_report_json(tmp_path, ltgad_bin):
 def test_analyse_names_the_patient_of_a_recording(tmp_path, ltgad_bin):
     walk = tmp_path / "walk.mcap"
     subprocess.run(
-        [ltgad_bin, "run", "--simulate", "--scans", "120", "--record", walk, "--patient", "P-017",
-         "--session", "week 3"],
-        check=True, capture_output=True,
+        [
+            ltgad_bin,
+            "run",
+            "--simulate",
+            "--scans",
+            "120",
+            "--record",
+            walk,
+            "--patient",
+            "P-017",
+            "--session",
+            "week 3",
+        ],
+        check=True,
+        capture_output=True,
     )
     [w] = ltgad.analyse(files=[walk]).walks
     assert (w.patient, w.session, w.simulated) == ("P-017", "week 3", True)
     [w] = ltgad.analyse(files=[walk], session="week 4").walks
     assert (w.patient, w.session) == ("P-017", "week 4")
-    out = subprocess.run([ltgad_bin, "report", "--json", walk, "--session", "week 4"],
-                         check=True, capture_output=True, text=True)
+    out = subprocess.run(
+        [ltgad_bin, "report", "--json", walk, "--session", "week 4"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     assert w.to_dict() == json.loads(out.stdout)["walks"][0]
 
 

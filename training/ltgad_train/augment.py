@@ -123,6 +123,7 @@ def stride_apart(
     moved_c[:, 3] -= d / 2
     zeros = np.zeros(n, np.int64)
     inside = np.asarray(ltgad.shift_keeps_inside(moved_c, zeros, zeros, box=BOX, size=SIZE, margin=margin))
+
     def gap(c: np.ndarray) -> np.ndarray:
         return np.hypot(c[:, 2] - c[:, 0], c[:, 3] - c[:, 1])
 

@@ -194,8 +194,7 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     )
     if b.gait.walk_window:
         gait_spec["input"]["features"] += (
-            f"; with the same separation z-scored by its mean and spread over the last {b.gait.walk_window} graph "
-            "steps"
+            f"; with the same separation z-scored by its mean and spread over the last {b.gait.walk_window} graph steps"
         )
     if b.gait.velocity_lag:
         gait_spec["input"]["features"] += (

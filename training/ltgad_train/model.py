@@ -84,7 +84,7 @@ class CNN(nn.Module):
         out = nn.ReLU() if cfg.out_activation == "relu" else nn.Identity()
         if cfg.head == "fc":
             if cfg.conv2 != "full":
-                raise ValueError(f"cnn.conv2={cfg.conv2!r} needs cnn.head=conv (the thesis's layout has no such option)")
+                raise ValueError(f"cnn.conv2={cfg.conv2!r} needs cnn.head=conv (not the thesis's layout)")
             self.head: nn.Module = nn.Sequential(
                 nn.Flatten(),  # (N, f * 49)
                 nn.Linear(f * 49, cfg.hidden),

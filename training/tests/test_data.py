@@ -65,5 +65,5 @@ def test_simulated_walks_take_their_cadence_from_the_data_config() -> None:
     changes = [int((np.diff(s.gait.astype(int)) != 0).sum()) for s in (slow, default)]
     assert changes[0] < changes[1], changes
     cfg.cadence = (50.0,)
-    with pytest.raises(ValueError, match="data.cadence"):
+    with pytest.raises(ValueError, match=r"data\.cadence"):
         D.simulate(900, 4343, False, cfg, "gait")

@@ -250,7 +250,7 @@ def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_pa
     torch.onnx.export(folded, x[:1], path, dynamo=False, input_names=["raster"])
     out = InferenceSession(str(path), providers=["CPUExecutionProvider"]).run(None, {"raster": x[:1].numpy()})[0]
     np.testing.assert_allclose(out, before[:1].numpy(), atol=1e-4)
-    with pytest.raises(ValueError, match="cnn.conv2"):
+    with pytest.raises(ValueError, match=r"cnn\.conv2"):
         CNN(CNNConfig(conv2="depthwise"))
-    with pytest.raises(ValueError, match="cnn.conv2"):
+    with pytest.raises(ValueError, match=r"cnn\.conv2"):
         CNN(CNNConfig(conv2="separable", head="fc"))

@@ -138,8 +138,10 @@ def scan_to_points(
 ) -> npt.NDArray[np.float64]: ...
 def is_no_point(points: FloatArray) -> npt.NDArray[np.bool_]:
     """Whether each point of (..., 2) is no point (NaN in either coordinate, or 0,0 padding): bool (...)."""
+
 def gait_classes(codes: npt.NDArray[np.uint8]) -> npt.NDArray[np.int64]:
     """Class index of each gait file code: 1-4 -> 0-3, 0 (unlabelled) -> -1; other codes raise ValueError."""
+
 def gait_steps(
     centers: FloatArray, period_ms: float, graph_period_ms: float = 25.0
 ) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.int64]]:
@@ -147,6 +149,7 @@ def gait_steps(
     at ``graph_period_ms`` (``spec["gait"]["frame_period_ms"]``): ``(steps (S, 4), last (F,))``, ``last[k]``
     the step whose output frame k gets (the runtime's rule; at the graph's own period, the centres and
     ``arange(F)``)."""
+
 def find_recordings(path: str | PathLike[str]) -> list[Path]: ...
 def read_recording(path: str | PathLike[str]) -> Recording: ...
 def read_mcap(path: str | PathLike[str], strict: bool = False) -> McapRecording:
@@ -159,6 +162,7 @@ def read_mcap(path: str | PathLike[str], strict: bool = False) -> McapRecording:
     stride, the ``/gait/parameters`` messages: ``timestamp_ms``, ``host_time_ns``, ``segment``,
     ``window_s``, ``parameters``) and ``error`` (None, or why reading stopped early;
     ``strict=True`` raises RecordingError instead)."""
+
 def write_recording(path: str | PathLike[str], recording: Recording) -> None: ...
 def simulate(
     frames: int,
