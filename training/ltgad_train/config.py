@@ -31,6 +31,7 @@ class CNNConfig:
     head_hidden: int = 64  # channels of the conv head's hidden 1x1 layer
     # the second conv (f -> f, 3 x 3 at 56 x 56, 46 % of the tracker's multiply-adds): full | separable (a
     # depthwise 3 x 3 then a pointwise 1 x 1: the same receptive field and alignment, 7.2 -> 1.3 M multiply-adds)
+    # | pooled (the first max-pool moved before it, so it runs at 28 x 28: 1.8 M; a wider receptive field)
     conv2: str = "full"
 
 

@@ -35,12 +35,15 @@ def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int 
 
 
 def _conv2(f: int, kind: str) -> list[nn.Module]:
-    """The aligned layout's second conv block: a full 3 x 3 conv, or a depthwise 3 x 3 + pointwise 1 x 1."""
+    """The aligned layout's second conv block: a full 3 x 3 conv, a depthwise 3 x 3 + pointwise
+    1 x 1, or the full conv after the first max-pool."""
     if kind == "full":
         return _conv_block(f, f, 3, padding=1)
     if kind == "separable":  # the BatchNorm follows the pointwise conv, so export folds it there
         return [nn.Conv2d(f, f, 3, 1, 1, groups=f), nn.Conv2d(f, f, 1), nn.BatchNorm2d(f), nn.ReLU()]
-    raise ValueError(f"cnn.conv2 must be full or separable, got {kind!r}")
+    if kind == "pooled":  # the first max-pool moved before it: the same conv at 28 x 28
+        return [nn.MaxPool2d(2), *_conv_block(f, f, 3, padding=1)]
+    raise ValueError(f"cnn.conv2 must be full, separable or pooled, got {kind!r}")
 
 
 class CNN(nn.Module):
@@ -57,8 +60,8 @@ class CNN(nn.Module):
             # cell (i, j) (stride 16 px, receptive field 81 px), so one per-cell head fits every cell
             self.features = nn.Sequential(
                 *_conv_block(1, f, 7, stride=2, padding=3),  # (N, f, 56, 56)
-                *_conv2(f, cfg.conv2),  # (N, f, 56, 56)
-                nn.MaxPool2d(2),  # (N, f, 28, 28)
+                *_conv2(f, cfg.conv2),  # (N, f, 56, 56); pooled: (N, f, 28, 28)
+                *([] if cfg.conv2 == "pooled" else [nn.MaxPool2d(2)]),  # (N, f, 28, 28)
                 *_conv_block(f, f, 3, padding=1),
                 *_conv_block(f, f, 3, padding=1),
                 *_conv_block(f, f, 3, padding=1),  # (N, f, 28, 28)

@@ -236,6 +236,9 @@ def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_pa
     full, sep = CNN(CNNConfig()).eval(), CNN(CNNConfig(conv2="separable")).eval()
     macs = _conv_multiply_adds(full), _conv_multiply_adds(sep)
     assert 15.5e6 < macs[0] < 16.5e6 and macs[0] - macs[1] > 5.5e6, macs  # conv 2: 7.2 -> 1.3 M
+    pooled = CNN(CNNConfig(conv2="pooled")).eval()
+    assert _conv_multiply_adds(pooled) < macs[0] - 5e6  # conv 2 at 28 x 28: 7.2 -> 1.8 M
+    assert pooled(torch.zeros(1, 1, 112, 112)).shape == (1, 294)
     x = (torch.rand(3, 1, 112, 112) > 0.98).float()
     with torch.no_grad():
         for m in sep.modules():  # running statistics other than the identity, so folding has work to do
