@@ -31,8 +31,9 @@ class CNNConfig:
     head_hidden: int = 64  # channels of the conv head's hidden 1x1 layer
     # the second conv (f -> f, 3 x 3 at 56 x 56, 46 % of the tracker's multiply-adds): full | separable (a
     # depthwise 3 x 3 then a pointwise 1 x 1: the same receptive field and alignment, 7.2 -> 1.3 M multiply-adds)
-    # | pooled (the first max-pool moved before it, so it runs at 28 x 28: 1.8 M; a wider receptive field)
-    conv2: str = "full"
+    # | pooled (the first max-pool moved before it, so it runs at 28 x 28: 1.8 M; a wider receptive field). The
+    # recipe's since the models of 2026-12-22's second set: LOSO tracking equal, gait better, 27 % less per scan
+    conv2: str = "pooled"
 
 
 @dataclass
@@ -217,8 +218,8 @@ PRESETS: dict[str, tuple[str, ...]] = {
     # the thesis's networks and the package's previous defaults: fully connected head with a final ReLU, plain
     # (non-residual) tracker, gait from the absolute centres, +-15 px shifts, no other augmentation
     "thesis": _words(
-        """cnn.head=fc cnn.out_activation=relu tracker.residual=false gait.inputs=absolute gait.velocity_lag=0
-        data.shift_mode=fixed data.stride_p=0
+        """cnn.head=fc cnn.conv2=full cnn.out_activation=relu tracker.residual=false gait.inputs=absolute
+        gait.velocity_lag=0 data.shift_mode=fixed data.stride_p=0
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1"""
@@ -274,7 +275,11 @@ def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:
 
 # Fields whose default changed after checkpoints were written without them: a saved configuration that lacks one
 # was trained with this value (the old default), not with today's default.
-SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {"gait": {"velocity_lag": 0}, "data": {"stride_p": 0.0}}
+SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {
+    "cnn": {"conv2": "full"},
+    "gait": {"velocity_lag": 0},
+    "data": {"stride_p": 0.0},
+}
 
 
 def saved_config(data: dict[str, typing.Any]) -> dict[str, typing.Any]:

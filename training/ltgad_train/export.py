@@ -207,6 +207,7 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
             "start)"
         )
     tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
+    tracker_spec["cnn_conv2"] = config["cnn"].get("conv2", "full")  # full | separable | pooled
     box = list(ltgad.DEFAULT_BOX)
     spec = {
         "format": SPEC_FORMAT,

@@ -132,12 +132,13 @@ def test_conv_head_is_translation_equivariant() -> None:
     x = torch.zeros(2, 1, 112, 112)
     x[0, 0, 40:46, 40:46] = 1
     x[1, 0, 56:62, 56:62] = 1  # one cell (16 px) further down and right
-    for head, equivariant in (("conv", True), ("fc", False)):
-        net = CNN(CNNConfig(filters=8, head=head, out_activation="none")).eval()
+    for head, conv2, equivariant in (("conv", "pooled", True), ("conv", "full", True), ("fc", "full", False)):
+        torch.manual_seed(0)  # each network from the same draw
+        net = CNN(CNNConfig(filters=8, head=head, conv2=conv2, out_activation="none")).eval()
         with torch.no_grad():
             g = net(x).reshape(2, 7, 7, 6)
         diff = float((g[0, :6, :6] - g[1, 1:, 1:]).abs().max() / g.abs().max())
-        assert (diff < 0.05) == equivariant, (head, diff)
+        assert (diff < 0.05) == equivariant, (head, conv2, diff)
 
 
 def test_relative_gait_ignores_where_the_patient_walks() -> None:

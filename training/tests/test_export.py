@@ -233,7 +233,7 @@ def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_pa
     from ltgad_train.model import CNN
 
     torch.manual_seed(0)
-    full, sep = CNN(CNNConfig()).eval(), CNN(CNNConfig(conv2="separable")).eval()
+    full, sep = CNN(CNNConfig(conv2="full")).eval(), CNN(CNNConfig(conv2="separable")).eval()
     macs = _conv_multiply_adds(full), _conv_multiply_adds(sep)
     assert 15.5e6 < macs[0] < 16.5e6 and macs[0] - macs[1] > 5.5e6, macs  # conv 2: 7.2 -> 1.3 M
     pooled = CNN(CNNConfig(conv2="pooled")).eval()

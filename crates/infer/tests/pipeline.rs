@@ -67,12 +67,23 @@ fn state_is_carried_copied_and_reset() {
         assert_eq!(push(&mut b, &g, first, s).1, a_out[i], "frame {i}");
     }
 
-    // From zero state the same scan gives another grid: the state matters.
+    // From zero state the same scan gives other gait probabilities: the state matters. (The
+    // gait graph's, as the shipped tracker's residual gain is 0, so its state does not change
+    // the grid: see the model card's known limits.)
     let mut fresh = pipeline();
-    let late = push(&mut fresh, &g, first, &scans[45]).1;
+    let late = push(&mut fresh, &g, first, &scans[45]).0;
+    let mut replay = pipeline();
+    let mut carried = None;
+    for s in &scans[..46] {
+        carried = Some(push(&mut replay, &g, first, s).0);
+    }
+    let carried = carried.unwrap().prediction.gait.probabilities;
     let diff = late
+        .prediction
+        .gait
+        .probabilities
         .iter()
-        .zip(&a_out[45])
+        .zip(&carried)
         .map(|(x, y)| (x - y).abs())
         .fold(0.0f32, f32::max);
     assert!(diff > 1e-3, "carried and zero state agree to {diff}");
@@ -236,7 +247,6 @@ fn slope_of_positions(frames: &[Frame]) -> f64 {
 }
 
 #[test]
-#[ignore = "the shipped models read 0.380 m/s (5.0 % low; target 5 %): a tracked leg slows or stalls, up to 5 cm short, for 3-4 frames where it crosses a row boundary of the 7 x 7 grid (y = 0.629 and 0.771 m), the cell it leaves keeping the higher confidence; the models before them read 0.380 m/s too and passed by 0.0002 m/s; issue 16, run with --include-ignored"]
 fn velocity_of_legs_moving_at_a_known_speed() {
     let v = 0.4;
     let frames = walk_away(v);
@@ -248,7 +258,8 @@ fn velocity_of_legs_moving_at_a_known_speed() {
 fn reported_velocity_matches_the_reported_positions() {
     // Whatever the models' placement error, the velocity a frame reports must be the rate at which
     // the positions it reports move: the filter's velocity against the slope of its own positions.
-    // Measured with the shipped models: 0.380 m/s reported against a slope of 0.372 m/s (2.2 %).
+    // Measured: 0.4008 m/s reported against a slope of 0.4007 m/s with the shipped models, 0.380 against
+    // 0.372 m/s (2.2 %) with the models before them (whose legs stalled at grid rows).
     let frames = walk_away(0.4);
     let tail = &frames[15..];
     let (mean, slope) = (mean_vy(tail), slope_of_positions(tail));
