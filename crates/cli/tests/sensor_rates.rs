@@ -56,7 +56,9 @@ fn every_supported_sensor_gets_its_phases_at_its_own_rate() {
         ("UST-10LX", 25.0),
     ] {
         let (accuracy, cadence, used) = phases_of(sensor, &dir);
-        eprintln!("{sensor}: phase accuracy {accuracy:.1} %, cadence {cadence:.1} steps/min at {used} ms");
+        eprintln!(
+            "{sensor}: phase accuracy {accuracy:.1} %, cadence {cadence:.1} steps/min at {used} ms"
+        );
         assert!((used - period).abs() < 0.01, "{sensor}: period {used} ms");
         assert!(
             accuracy >= 75.0,
