@@ -52,8 +52,11 @@ fn state_is_carried_copied_and_reset() {
     let mut a = pipeline();
     let mut saved = None;
     let mut a_out = Vec::new();
+    let mut a_gait = Vec::new();
     for (i, s) in scans.iter().enumerate() {
-        a_out.push(push(&mut a, &g, first, s).1);
+        let (frame, grid) = push(&mut a, &g, first, s);
+        a_out.push(grid);
+        a_gait.push(frame.prediction.gait.probabilities);
         if i == 29 {
             saved = Some(a.state().clone());
         }
@@ -72,18 +75,12 @@ fn state_is_carried_copied_and_reset() {
     // the grid: see the model card's known limits.)
     let mut fresh = pipeline();
     let late = push(&mut fresh, &g, first, &scans[45]).0;
-    let mut replay = pipeline();
-    let mut carried = None;
-    for s in &scans[..46] {
-        carried = Some(push(&mut replay, &g, first, s).0);
-    }
-    let carried = carried.unwrap().prediction.gait.probabilities;
     let diff = late
         .prediction
         .gait
         .probabilities
         .iter()
-        .zip(&carried)
+        .zip(&a_gait[45])
         .map(|(x, y)| (x - y).abs())
         .fold(0.0f32, f32::max);
     assert!(diff > 1e-3, "carried and zero state agree to {diff}");
