@@ -163,11 +163,16 @@ class RunConfig:
     loss: LossConfig = field(default_factory=LossConfig)
     data: DataConfig = field(default_factory=DataConfig)
     # the cnn stage continues a synthetic-only pretraining (`--preset pretrain`, given as init_cnn)
-    train_cnn: StageConfig = _stage(lr=5e-4, batch=64, max_steps=1300, eval_every=300)  # noqa: RUF009
+    # 3900 steps since the models of 2026-12-22's third set (1300 before: LOSO tracking 2.99 -> 2.9 cm with the
+    # last-step rule below; the stage's real validation still fell after step 1300 on every fold)
+    train_cnn: StageConfig = _stage(lr=5e-4, batch=64, max_steps=3900, eval_every=300)  # noqa: RUF009
     train_tracker: StageConfig = _stage(lr=1e-3, batch=16, seq_len=48, max_steps=1500, eval_every=200)  # noqa: RUF009
     train_gait: StageConfig = _stage(lr=3e-3, batch=16, seq_len=128, max_steps=6000, eval_every=500)  # noqa: RUF009
-    select: str = "mean"  # validation metric that picks tracker checkpoints: real | synthetic | mean (of both)
-    select_cnn: str = "mean"  # the same for the cnn stage
+    # which tracker checkpoint the stage keeps: last (its last step; validation only logged) | the lowest of real |
+    # synthetic | mean (of both) validation. `last` since the third set of 2026-12-22: the two simulated validation
+    # walks are few frames, and a selection on them kept step 0 (a tracker that adds nothing) on two of four folds
+    select: str = "last"
+    select_cnn: str = "last"  # the same for the cnn stage (the mean kept step 600 of 3900 on one fold)
     tracker_variants: int = 3  # augmented copies of each real segment whose CNN outputs are cached for the tracker
     tracker_synthetic_frames: int = 12000  # simulated frames (half occlusion-heavy) cached for the tracker
     gait_noise: float = 0.01  # std (m) of noise added to annotated centres when training the gait model
@@ -189,6 +194,10 @@ class RunConfig:
     # tracked (real centres tracked by this run's tracker) and synthetic (simulated walks); weight 0 leaves a
     # source out (tracked=0 trains the gait stage without a trained tracker)
     gait_mix: str = "annotated=0.45,tracked=0.35,synthetic=0.2"
+    # the tracked source also holds the same walks decoded from the CNN's grid alone (the tracker's gain at 0):
+    # two grades of tracking error on every tracked walk instead of one (gait-only LOSO on the folds of the third
+    # set's recipe: end to end 81.3 -> 82.0 %, from annotated centres 74.0 -> 76.7 %; within the gait seed's spread)
+    gait_tracked_cnn: bool = True
     # extra simulated walks for the gait stage only (true centres and phases; 0 = only the CNN's walks), in
     # walks of gait_synthetic_chunk frames whose stance share is drawn from gait_stance (empty: data.stance_*)
     gait_synthetic_frames: int = 0
@@ -222,7 +231,8 @@ PRESETS: dict[str, tuple[str, ...]] = {
         gait.velocity_lag=0 data.shift_mode=fixed data.stride_p=0
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
-        train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1"""
+        train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1
+        select_cnn=mean select=mean gait_tracked_cnn=false"""
     ),
     # every stage for a few steps on a few simulated walks (under a minute): checks an installation or a data
     # folder (add --set data.real=DIR), not a model to use

@@ -2,7 +2,8 @@
 
 A stage trains for its step count (`max_steps`; an optional wall-clock limit `budget_minutes` stops it
 earlier), validates every ``eval_every`` steps, keeps the best-validation weights and checkpoints
-``<stage>_last.pt`` (resumable) and ``<stage>.pt`` (best, final). The learning rate is multiplied by 0.1 at the
+``<stage>_last.pt`` (resumable) and ``<stage>.pt`` (best, final; with ``keep_last`` the weights of the last step, the
+validation then only logged). The learning rate is multiplied by 0.1 at the
 progress fractions ``decay_at`` (progress = the larger of spent steps and spent time limit), the thesis's step
 schedule compressed into the stage.
 """
@@ -48,8 +49,10 @@ def fit(
     cfg: RunConfig,
     out: Path,
     resume: bool,
+    keep_last: bool = False,
 ) -> dict:
-    """Train `module` (a part of `bundle`) with `step_fn`; keep the weights with the lowest `val_fn`."""
+    """Train `module` (a part of `bundle`) with `step_fn`; keep the weights with the lowest `val_fn` (with
+    `keep_last`, the weights of the last step)."""
     params = [p for p in module.parameters() if p.requires_grad]
     opt = torch.optim.Adam(params, lr=stage.lr, weight_decay=stage.weight_decay)
     rng = np.random.default_rng([cfg.seed, zlib.crc32(name.encode())])
@@ -98,7 +101,7 @@ def fit(
             losses = []
             history.append(record)
             log(out, record)
-            if metric < best:
+            if metric < best or keep_last:
                 best, best_step = metric, step
                 best_state = {k: v.clone() for k, v in bundle.state_dict().items()}
             bar.set_postfix(val=f"{metric:.4g}", best=f"{best:.4g}", refresh=False)

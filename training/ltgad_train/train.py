@@ -53,15 +53,18 @@ def prepare(cfg: RunConfig) -> Data:
 
 
 def _val_tracking(runner: TorchRunner, data: Data, select: str) -> tuple[float, dict[str, float]]:
-    """Mean error (cm) on the real and the simulated validation frames; `select` says which one decides."""
+    """Mean error (cm) on the real and the simulated validation frames; `select` says which one decides (``last``:
+    none does, the stage keeps its last step, and the mean of both is logged)."""
     info = {}
     if data.real_val:
         info["val_real_cm"] = tracking_of(run_segments(runner, data.real_val, with_gait=False))["mean_cm"]
     if data.syn_val:
         info["val_syn_cm"] = tracking_of(run_segments(runner, data.syn_val, with_gait=False))["mean_cm"]
-    if select not in ("real", "synthetic", "mean"):
-        raise ValueError(f"select must be real, synthetic or mean, got {select!r}")
-    wanted = {"real": ["val_real_cm"], "synthetic": ["val_syn_cm"], "mean": ["val_real_cm", "val_syn_cm"]}[select]
+    both = ["val_real_cm", "val_syn_cm"]
+    choices = {"real": ["val_real_cm"], "synthetic": ["val_syn_cm"], "mean": both, "last": both}
+    if select not in choices:
+        raise ValueError(f"select must be {', '.join(choices)}, got {select!r}")
+    wanted = choices[select]
     values = [info[k] for k in wanted if k in info] or list(info.values())
     return (float(np.mean(values)) if values else float("nan")), info
 
@@ -93,6 +96,7 @@ def stage_cnn(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: boo
         cfg,
         out,
         resume,
+        keep_last=cfg.select_cnn == "last",
     )
 
 
@@ -184,9 +188,8 @@ def stage_tracker(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume:
         return grid_loss(y, b.conf, b.cells, b.mask, cfg.loss.alpha, cfg.loss.beta)
 
     runner = TorchRunner(bundle)
-    summary = fit(
-        "tracker", bundle, bundle.rnn, step, lambda: _val_tracking(runner, data, cfg.select), st, cfg, out, resume
-    )
+    val = lambda: _val_tracking(runner, data, cfg.select)  # noqa: E731
+    summary = fit("tracker", bundle, bundle.rnn, step, val, st, cfg, out, resume, keep_last=cfg.select == "last")
     summary["cache_s"] = round(time.monotonic() - t - summary["minutes"] * 60, 1)
     for p in bundle.cnn.parameters():
         p.requires_grad_(True)

@@ -7,15 +7,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from tiny_models import tiny_config
+from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
 from ltgad_train.config import apply_overrides, from_dict, to_dict
+from ltgad_train.evaluate import TorchRunner, decode
 from ltgad_train.fit import fit
-from ltgad_train.gait_stage import _gait_window, gait_mix
+from ltgad_train.gait_stage import _gait_sequences, _gait_window, gait_mix
 from ltgad_train.losses import class_weights, double_support_loss, gait_loss, grid_loss
 from ltgad_train.model import Bundle, load_checkpoint, save_checkpoint
-from ltgad_train.train import cache, sequence_batch
+from ltgad_train.train import Data, cache, sequence_batch
 
 
 def _losses(step, params, n: int = 30, lr: float = 3e-3) -> list[float]:
@@ -97,6 +98,45 @@ def test_fit_resumes_from_its_checkpoint(tmp_path: Path, segments: list[D.Segmen
     assert second["steps"] == 8
     last = torch.load(tmp_path / "gait_last.pt", weights_only=False)
     assert [h["step"] for h in last["history"]] == [0, 2, 4, 6, 8]
+
+
+def test_keep_last_keeps_the_last_step_where_validation_prefers_the_first(
+    tmp_path: Path, segments: list[D.Segment]
+) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.train_gait.max_steps, cfg.train_gait.eval_every = 4, 2
+    x = torch.from_numpy(np.stack([s.centers[:64] for s in segments]))
+    y = torch.from_numpy(np.stack([D.gait_classes(s.gait[:64]) for s in segments]))
+
+    def kept(keep_last: bool, out: Path) -> tuple[dict, bool, bool]:
+        """(summary, final weights == the initial ones, final weights == the last step's)."""
+        torch.manual_seed(0)
+        bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+        start = {k: v.clone() for k, v in bundle.state_dict().items()}
+        calls = [0]
+
+        def step(rng: np.random.Generator):
+            loss = gait_loss(bundle.gait(x)[0], y, torch.ones(4))
+            return loss, {"loss": float(loss.detach())}
+
+        def val():  # worse at every validation: a selection keeps step 0
+            calls[0] += 1
+            return float(calls[0]), {}
+
+        out.mkdir()
+        summary = fit("gait", bundle, bundle.gait, step, val, cfg.train_gait, cfg, out, False, keep_last=keep_last)
+        last = torch.load(out / "gait_last.pt", weights_only=False)["model"]
+        final = bundle.state_dict()
+        return (
+            summary,
+            all(torch.equal(v, start[k]) for k, v in final.items()),
+            all(torch.equal(v, last[k]) for k, v in final.items()),
+        )
+
+    best, at_start, at_last = kept(False, tmp_path / "best")
+    assert best["best_step"] == 0 and at_start and not at_last  # the selection went back to the start
+    last, at_start, at_last = kept(True, tmp_path / "last")
+    assert last["best_step"] == 4 and last["best_val"] == 3.0 and at_last and not at_start  # step 4, as trained
 
 
 def test_interrupted_fit_resumes_exactly(tmp_path: Path, segments: list[D.Segment]) -> None:
@@ -343,13 +383,14 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
         "data.centre_offset=0.025",
         "data.synthetic_val_frames=1000",
         "train_cnn.lr=5e-4",
-        "train_cnn.max_steps=1300",
+        "train_cnn.max_steps=3900",
         "train_cnn.eval_every=300",
         "train_tracker.max_steps=1500",
         "train_gait.max_steps=6000",
         "tracker_variants=3",
-        "select_cnn=mean",
-        "select=mean",
+        "select_cnn=last",
+        "select=last",
+        "gait_tracked_cnn=true",
         "gait_geometry=0.3",
         "gait_width=0.4,1.3",
         "gait_length=0.5,1.4",
@@ -366,3 +407,31 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
     assert set(PRESETS) == {"pretrain", "thesis", "smoke"}
     with pytest.raises(UsageError, match="presets: pretrain, thesis, smoke"):
         apply_preset(RunConfig(), "fast")
+
+
+def test_tracked_gait_windows_add_the_cnn_alone_when_asked(segments: list[D.Segment]) -> None:
+    cfg = tiny_config()
+    bundle = tiny_bundle()  # a tracker with a non-zero gain: its grid is not the CNN's
+    cnn = TorchRunner(bundle, cnn_only=True)
+    for cached in (False, True):
+        data = Data(segments, [], [], [])
+        if cached:  # the full recipe: the tracker stage's cached CNN outputs (original and mirror)
+            data.real_cache = cache(bundle, segments, 2, np.random.default_rng(0), cfg)
+        cfg.gait_tracked_cnn = False
+        plain = _gait_sequences(bundle, cfg, data)["tracked"]
+        cfg.gait_tracked_cnn = True
+        both = _gait_sequences(bundle, cfg, data)
+        assert len(plain) == 2 * len(segments) and len(both["tracked"]) == 2 * len(plain), cached
+        alone = [s for s in both["tracked"] if s.name.endswith("#cnn") or s.name.startswith("cachedcnn#")]
+        tracker = [s for s in both["tracked"] if not (s.name.endswith("#cnn") or s.name.startswith("cachedcnn#"))]
+        assert len(alone) == len(tracker) == len(plain)
+        assert [s.centers.tolist() for s in tracker] == [s.centers.tolist() for s in plain]
+        for t, a in zip(tracker, alone, strict=True):
+            assert not np.allclose(t.centers, a.centers)  # another grade of tracking error on the same walk
+        if not cached:
+            want = decode(cnn.track(segments[0].points))
+            np.testing.assert_array_equal(alone[0].centers, want.astype(np.float32))
+        assert (
+            both["val_tracked"] == []
+            and len(_gait_sequences(bundle, cfg, Data([], segments, [], []))["val_tracked"]) == 2
+        )
