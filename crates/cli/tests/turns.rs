@@ -80,7 +80,7 @@ fn heading_error(strides: &[(f64, f64, Option<f64>, String)]) -> (f64, usize) {
 }
 
 #[test]
-#[ignore = "the shipped models miss on this simulated walk: 2 spurious turns (target at most 1), 1 straight stride marked, 3 of 5 turns found, tracked heading error 11.97 deg against 8 deg (the models before them: 4 spurious, 2 straight, 5 of 5 found, 9.43 deg; before those 5, 3, 4 of 5, 13.06 deg); issue 16, run with --include-ignored"]
+#[ignore = "the shipped models miss on this simulated walk: 3 spurious turns (target at most 1), 0 straight strides marked, 3 of 5 turns found, tracked heading error 16.35 deg against 8 deg (the models before them: 2 spurious, 1 straight, 3 of 5 found, 11.97 deg; before those 4, 2, 5 of 5, 9.43 deg); issue 16, run with --include-ignored"]
 fn turning_strides_are_marked_on_the_labels_and_found_on_the_tracked_legs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("walk");

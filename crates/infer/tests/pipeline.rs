@@ -248,6 +248,7 @@ fn velocity_of_legs_moving_at_a_known_speed() {
     let v = 0.4;
     let frames = walk_away(v);
     let mean = mean_vy(&frames[15..]);
+    eprintln!("mean reported vy {mean:.4} m/s for legs walking away at {v} m/s");
     assert!((mean - v).abs() <= 0.05 * v, "mean vy {mean} vs {v}");
 }
 
@@ -255,11 +256,13 @@ fn velocity_of_legs_moving_at_a_known_speed() {
 fn reported_velocity_matches_the_reported_positions() {
     // Whatever the models' placement error, the velocity a frame reports must be the rate at which
     // the positions it reports move: the filter's velocity against the slope of its own positions.
-    // Measured: 0.4008 m/s reported against a slope of 0.4007 m/s with the shipped models, 0.380 against
-    // 0.372 m/s (2.2 %) with the models before them (whose legs stalled at grid rows).
+    // Measured: 0.3806 m/s reported against a slope of 0.3699 m/s (2.9 %) with the shipped models, whose legs
+    // stall at grid rows again; 0.4008 against 0.4007 m/s with the models before them, 0.380 against 0.372 m/s
+    // (2.2 %) with the ones before those.
     let frames = walk_away(0.4);
     let tail = &frames[15..];
     let (mean, slope) = (mean_vy(tail), slope_of_positions(tail));
+    eprintln!("mean reported vy {mean:.4} m/s, slope of the reported positions {slope:.4} m/s");
     assert!(
         slope > 0.2,
         "legs walking away must move away: slope {slope} m/s"
