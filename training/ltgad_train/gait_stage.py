@@ -63,32 +63,33 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
     mix = gait_mix(cfg.gait_mix)
     real = [s for segs in D.load_real(cfg.data, "gait").values() for s in segs]
     ann_train, ann_val = D.split_tail(real, cfg.data.val_fraction)
-    runner = TorchRunner(bundle)
+    cnn = TorchRunner(bundle, cnn_only=True)
+
+    def centres(grid: torch.Tensor, with_cnn: bool) -> dict[str, np.ndarray]:
+        """Leg centres of one walk from its CNN grids (T, 294): through the tracker ("tracked") and, with
+        `with_cnn`, from the grids themselves ("cnn")."""
+        with torch.no_grad():
+            out = {"tracked": bundle.rnn(grid.unsqueeze(0))[0].squeeze(0).numpy()}
+        if with_cnn:
+            out["cnn"] = grid.numpy()
+        return {tag: decode(g).astype(np.float32) for tag, g in out.items()}
 
     def tracked(segs: list[D.Segment], mirror: bool) -> list[D.Segment]:
-        train_cnn = mirror and cfg.gait_tracked_cnn  # training windows only; validation stays the tracker's
+        with_cnn = mirror and cfg.gait_tracked_cnn  # training windows only; validation stays the tracker's
+        res = []
         if mirror and data.real_cache:  # reuse the tracker stage's CNN outputs (original and mirror)
-            res = []
             for c in data.real_cache:
                 if c.variant <= 1 and c.gait is not None and (c.gait > 0).any():
-                    with torch.no_grad():
-                        grids = {"": bundle.rnn(c.feats.unsqueeze(0))[0].squeeze(0).numpy()}
-                    if train_cnn:
-                        grids["cnn"] = c.feats.numpy()
-                    for tag, grid in grids.items():
-                        pred = decode(grid).astype(np.float32)
-                        res.append(D.Segment(f"cached{tag}#v{c.variant}:0-{len(pred) - 1}", np.zeros((len(pred), 1, 2),
+                    for tag, pred in centres(c.feats, with_cnn).items():
+                        res.append(D.Segment(f"cached#v{c.variant}:0-{len(pred) - 1}#{tag}", np.zeros((len(pred), 1, 2),
                                    np.float32), pred, c.gait, c.mask.numpy(), None, False))  # fmt: skip
             return res
-        res = []
-        runners = {"tracked": runner, "cnn": TorchRunner(bundle, cnn_only=True)} if train_cnn else {"tracked": runner}
         for s in segs:
             if not (s.gait > 0).any():
                 continue
             variants = [s, D.augmented_segment(s, 1, np.random.default_rng(0), cfg.data)] if mirror else [s]
             for v in variants:
-                for tag, r in runners.items():
-                    pred = decode(r.track(v.points)).astype(np.float32)
+                for tag, pred in centres(torch.from_numpy(cnn.track(v.points)), with_cnn).items():
                     res.append(
                         D.Segment(f"{v.name}#{tag}", v.points, pred, v.gait, v.labelled, None, False, v.period_ms)
                     )

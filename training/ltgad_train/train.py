@@ -188,8 +188,18 @@ def stage_tracker(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume:
         return grid_loss(y, b.conf, b.cells, b.mask, cfg.loss.alpha, cfg.loss.beta)
 
     runner = TorchRunner(bundle)
-    val = lambda: _val_tracking(runner, data, cfg.select)  # noqa: E731
-    summary = fit("tracker", bundle, bundle.rnn, step, val, st, cfg, out, resume, keep_last=cfg.select == "last")
+    summary = fit(
+        "tracker",
+        bundle,
+        bundle.rnn,
+        step,
+        lambda: _val_tracking(runner, data, cfg.select),
+        st,
+        cfg,
+        out,
+        resume,
+        keep_last=cfg.select == "last",
+    )
     summary["cache_s"] = round(time.monotonic() - t - summary["minutes"] * 60, 1)
     for p in bundle.cnn.parameters():
         p.requires_grad_(True)

@@ -422,8 +422,8 @@ def test_tracked_gait_windows_add_the_cnn_alone_when_asked(segments: list[D.Segm
         cfg.gait_tracked_cnn = True
         both = _gait_sequences(bundle, cfg, data)
         assert len(plain) == 2 * len(segments) and len(both["tracked"]) == 2 * len(plain), cached
-        alone = [s for s in both["tracked"] if s.name.endswith("#cnn") or s.name.startswith("cachedcnn#")]
-        tracker = [s for s in both["tracked"] if not (s.name.endswith("#cnn") or s.name.startswith("cachedcnn#"))]
+        alone = [s for s in both["tracked"] if s.name.endswith("#cnn")]
+        tracker = [s for s in both["tracked"] if s.name.endswith("#tracked")]
         assert len(alone) == len(tracker) == len(plain)
         assert [s.centers.tolist() for s in tracker] == [s.centers.tolist() for s in plain]
         for t, a in zip(tracker, alone, strict=True):
@@ -431,6 +431,8 @@ def test_tracked_gait_windows_add_the_cnn_alone_when_asked(segments: list[D.Segm
         if not cached:
             want = decode(cnn.track(segments[0].points))
             np.testing.assert_array_equal(alone[0].centers, want.astype(np.float32))
+            full = decode(TorchRunner(bundle).track(segments[0].points))  # the tracker as the runtime runs it
+            np.testing.assert_allclose(tracker[0].centers, full, atol=1e-5)
         assert (
             both["val_tracked"] == []
             and len(_gait_sequences(bundle, cfg, Data([], segments, [], []))["val_tracked"]) == 2
