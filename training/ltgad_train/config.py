@@ -44,6 +44,11 @@ class TrackerConfig:
     hidden: int = 294  # hidden size; must be 294 when the output is the hidden state itself
     layers: int = 1  # stacked recurrent layers (thesis: 1)
     residual: bool = True  # output = CNN grid + gain * hidden state (gain starts at 0, i.e. the CNN)
+    # confidence gate (0 = off): a leg whose best CNN cell is at least this confident keeps the CNN's own
+    # values, so the tracker revises only the legs the CNN cannot see well (hidden or cut legs); the
+    # recurrent state still runs on every frame's CNN grid. Applied in eval mode (validation, the gait stage's
+    # tracked windows, evaluation, export); the tracker stage trains on every leg
+    gate: float = 0.0
 
 
 @dataclass

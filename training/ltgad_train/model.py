@@ -181,10 +181,22 @@ class TrackerRNN(nn.Module):
         # residual variant: revised grid = CNN grid + gain * hidden state, gain starting at zero, so the
         # untrained tracker is exactly the CNN and training can only move it from there
         self.gain = nn.Parameter(torch.zeros(GRID_VALUES)) if cfg.residual else None
+        self.gate = cfg.gate
 
     def forward(self, grid: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
         y, state = _run(self.rnn, grid, state)
-        return (grid + self.gain * y if self.gain is not None else y), state
+        out = grid + self.gain * y if self.gain is not None else y
+        # the gate is an inference rule (like dropout, off in training): the tracker stage fits every leg
+        return (gated(grid, out, self.gate) if self.gate > 0 and not self.training else out), state
+
+
+def gated(grid: torch.Tensor, revised: torch.Tensor, gate: float) -> torch.Tensor:
+    """Per frame and leg: the CNN's own values where its best cell's confidence is at least `gate`, the
+    revised values elsewhere. `grid`, `revised`: (..., 294) in the grid layout [row, col, leg, k]."""
+    cells = grid.unflatten(-1, (-1, ltgad.LEGS, ltgad.VALUES_PER_LEG))  # (..., 49, 2, 3)
+    sure = cells[..., 0].amax(dim=-2, keepdim=True) >= gate  # (..., 1, 2): the CNN sees the leg
+    keep = sure.unsqueeze(-1).expand_as(cells).flatten(-3)  # (..., 294)
+    return torch.where(keep, grid, revised)
 
 
 class Tracker(nn.Module):

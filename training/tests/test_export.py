@@ -257,3 +257,23 @@ def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_pa
         CNN(CNNConfig(conv2="depthwise"))
     with pytest.raises(ValueError, match=r"cnn\.conv2"):
         CNN(CNNConfig(conv2="separable", head="fc"))
+
+
+def test_gated_tracker_exports_its_gate_and_keeps_parity(tmp_path: Path, segments: list[D.Segment]) -> None:
+    bundle = tiny_bundle(2)
+    points = segments[0].points
+    with torch.no_grad():
+        cnn = TorchRunner(bundle, cnn_only=True).track(points)  # (T, 294)
+        plain = TorchRunner(bundle).track(points)
+    sure = cnn.reshape(len(cnn), 49, 2, 3)[..., 0].max(1)  # (T, 2) each leg's best confidence
+    cfg = tiny_config()
+    cfg.tracker.gate = bundle.rnn.gate = float(np.median(sure))  # the gate acts on about half the legs
+    export(bundle, to_dict(cfg), tmp_path)
+    gated = OnnxRunner(tmp_path).track(points).reshape(len(cnn), 49, 2, 3)
+    for source, legs in [(cnn, sure >= cfg.tracker.gate), (plain, sure < cfg.tracker.gate)]:
+        assert 0 < legs.sum() < legs.size
+        np.testing.assert_allclose(
+            gated.transpose(0, 2, 1, 3)[legs], source.reshape(gated.shape).transpose(0, 2, 1, 3)[legs], atol=1e-4
+        )
+    spec = json.loads((tmp_path / "model-spec.json").read_text())
+    assert spec["config"]["tracker"]["gate"] == cfg.tracker.gate

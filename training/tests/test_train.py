@@ -246,6 +246,29 @@ def test_untrained_residual_tracker_is_the_cnn() -> None:
     assert plain.rnn.gain is None and float((out - cnn).abs().max()) > 1e-2
 
 
+def test_gated_tracker_revises_only_the_legs_the_cnn_is_unsure_of() -> None:
+    cfg = tiny_config()
+    cfg.tracker.residual = False  # the revised grid is then far from the CNN's everywhere
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    grid = torch.rand(1, 3, 294) * 0.2  # every confidence below 0.2
+    cells = grid.view(1, 3, 49, 2, 3)
+    cells[0, 0, 17, 0, 0] = 0.9  # frame 0: right leg sure
+    cells[0, 1, 30, 1, 0] = 0.5  # frame 1: left leg exactly at the gate
+    with torch.no_grad():
+        plain, plain_state = bundle.rnn(grid)
+        bundle.rnn.gate = 0.5
+        out, state = bundle.rnn(grid)
+    out_cells, plain_cells = out.view(1, 3, 49, 2, 3), plain.view(1, 3, 49, 2, 3)
+    for frame, leg in [(0, 0), (1, 1)]:  # the sure legs keep the CNN's values
+        torch.testing.assert_close(out_cells[0, frame, :, leg], cells[0, frame, :, leg])
+    for frame, leg in [(0, 1), (1, 0), (2, 0), (2, 1)]:  # the others are the tracker's
+        torch.testing.assert_close(out_cells[0, frame, :, leg], plain_cells[0, frame, :, leg])
+        assert float((plain_cells[0, frame, :, leg] - cells[0, frame, :, leg]).abs().max()) > 1e-2
+    torch.testing.assert_close(state[0], plain_state[0])  # the gate changes the output, not the state
+    with torch.no_grad():  # an inference rule: the tracker stage trains on every leg
+        torch.testing.assert_close(bundle.rnn.train()(grid)[0], plain)
+
+
 def _walk(n: int) -> D.Segment:
     """A made-up segment: right leg still at (-0.1, 0.8), left leg at x 0.12 moving 1 mm per frame along y;
     gait codes 1..4 in turn, 7 frames each."""
