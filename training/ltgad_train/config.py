@@ -48,7 +48,7 @@ class TrackerConfig:
     # values, so the tracker revises only the legs the CNN cannot see well (hidden or cut legs); the
     # recurrent state still runs on every frame's CNN grid. Applied in eval mode (validation, the gait stage's
     # tracked windows, evaluation, export); the tracker stage trains on every leg
-    gate: float = 0.0
+    gate: float = 0.5
 
 
 @dataclass
@@ -232,7 +232,7 @@ PRESETS: dict[str, tuple[str, ...]] = {
     # the thesis's networks and the package's previous defaults: fully connected head with a final ReLU, plain
     # (non-residual) tracker, gait from the absolute centres, +-15 px shifts, no other augmentation
     "thesis": _words(
-        """cnn.head=fc cnn.conv2=full cnn.out_activation=relu tracker.residual=false gait.inputs=absolute
+        """cnn.head=fc cnn.conv2=full cnn.out_activation=relu tracker.residual=false tracker.gate=0 gait.inputs=absolute
         gait.velocity_lag=0 data.shift_mode=fixed data.stride_p=0
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400

@@ -208,6 +208,8 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
         )
     tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
     tracker_spec["cnn_conv2"] = config["cnn"].get("conv2", "full")  # full | separable | pooled
+    # inside the graph: a leg whose best CNN cell is at least this confident keeps the CNN's values (0: off)
+    tracker_spec["gate"] = float(config["tracker"].get("gate", 0.0))
     box = list(ltgad.DEFAULT_BOX)
     spec = {
         "format": SPEC_FORMAT,

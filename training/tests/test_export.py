@@ -276,4 +276,4 @@ def test_gated_tracker_exports_its_gate_and_keeps_parity(tmp_path: Path, segment
             gated.transpose(0, 2, 1, 3)[legs], source.reshape(gated.shape).transpose(0, 2, 1, 3)[legs], atol=1e-4
         )
     spec = json.loads((tmp_path / "model-spec.json").read_text())
-    assert spec["config"]["tracker"]["gate"] == cfg.tracker.gate
+    assert spec["config"]["tracker"]["gate"] == spec["tracker"]["gate"] == cfg.tracker.gate

@@ -395,6 +395,7 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
         "cnn.head=conv",
         "cnn.out_activation=none",
         "tracker.residual=true",
+        "tracker.gate=0.5",
         "gait.inputs=relative",
         "data.shift_mode=box",
         "data.shift_p=0.8",
@@ -423,7 +424,7 @@ def test_the_defaults_are_the_shipped_recipe_and_thesis_is_the_previous_baseline
     assert (pretrain.stages, pretrain.data.real, pretrain.train_cnn.max_steps) == ("cnn", "", 1600)
     thesis = apply_preset(RunConfig(), "thesis")
     assert (thesis.cnn.head, thesis.cnn.out_activation, thesis.gait.inputs) == ("fc", "relu", "absolute")
-    assert not thesis.tracker.residual and thesis.train_gait.max_steps == 10000
+    assert not thesis.tracker.residual and thesis.tracker.gate == 0 and thesis.train_gait.max_steps == 10000
     assert (thesis.gait_geometry, thesis.gait_width, thesis.gait_length) == (0.0, (1.0, 1.0), (1.0, 1.0))
     smoke = apply_preset(RunConfig(), "smoke")
     assert smoke.data.real == "" and smoke.train_cnn.max_steps <= 50
