@@ -64,7 +64,7 @@ fn num(v: &Value, path: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "the shipped models read 37.2 % double support on this walk where the labels give 30.0 % (target ±3.5; the models before them: 37.1 %, 34.0 %, 34.4 % and, before leg velocities, 37.4 %): issue 16, run with --include-ignored"]
+#[ignore = "the shipped models read 39.9 % double support on this walk where the labels give 30.0 % (target ±3.5; the models before them: 37.2 %, 37.1 %, 34.0 %, 34.4 % and, before leg velocities, 37.4 %): issue 16, run with --include-ignored"]
 fn report_json_recovers_the_simulated_gait() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("walk");

@@ -80,7 +80,6 @@ fn heading_error(strides: &[(f64, f64, Option<f64>, String)]) -> (f64, usize) {
 }
 
 #[test]
-#[ignore = "the shipped models miss on this simulated walk: 3 spurious turns (target at most 1), 0 straight strides marked, 3 of 5 turns found, tracked heading error 16.35 deg against 8 deg (the models before them: 2 spurious, 1 straight, 3 of 5 found, 11.97 deg; before those 4, 2, 5 of 5, 9.43 deg); issue 16, run with --include-ignored"]
 fn turning_strides_are_marked_on_the_labels_and_found_on_the_tracked_legs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("walk");
@@ -162,7 +161,9 @@ fn turning_strides_are_marked_on_the_labels_and_found_on_the_tracked_legs() {
     assert_eq!(summary["turns"], TURNS);
     assert!(summary["bouts"].as_u64().unwrap() >= TURNS as u64);
 
-    // The models' phases and tracked legs: most turns found, few false ones.
+    // The models' phases and tracked legs: most turns found, few false ones. The shipped models (the
+    // tracker's gate leaves legs in view to the CNN): 1 spurious, 0 straight strides marked, 4 of 5
+    // found, 7.49° heading error; the models before them missed (3, 0, 3 of 5, 16.35°).
     let tracked = strides(&walk["strides"]);
     let (mean_error, n) = heading_error(&tracked);
     let (found, spurious) = matched(walk["turns"].as_array().unwrap());

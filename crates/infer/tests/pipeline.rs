@@ -245,20 +245,23 @@ fn slope_of_positions(frames: &[Frame]) -> f64 {
 
 #[test]
 fn velocity_of_legs_moving_at_a_known_speed() {
+    // Within 2 %: legs that stall where they cross a row of the label grid read 4.9 % low (0.3806 m/s,
+    // the ungated tracker of the models before these); the shipped models read 0.4026 m/s.
     let v = 0.4;
     let frames = walk_away(v);
     let mean = mean_vy(&frames[15..]);
     eprintln!("mean reported vy {mean:.4} m/s for legs walking away at {v} m/s");
-    assert!((mean - v).abs() <= 0.05 * v, "mean vy {mean} vs {v}");
+    assert!((mean - v).abs() <= 0.02 * v, "mean vy {mean} vs {v}");
 }
 
 #[test]
 fn reported_velocity_matches_the_reported_positions() {
     // Whatever the models' placement error, the velocity a frame reports must be the rate at which
     // the positions it reports move: the filter's velocity against the slope of its own positions.
-    // Measured: 0.3806 m/s reported against a slope of 0.3699 m/s (2.9 %) with the shipped models, whose legs
-    // stall at grid rows again; 0.4008 against 0.4007 m/s with the models before them, 0.380 against 0.372 m/s
-    // (2.2 %) with the ones before those.
+    // Measured: 0.4026 m/s reported against a slope of 0.3998 m/s (0.7 %) with the shipped models (the
+    // tracker's gate leaves legs in view to the CNN); 0.3806 against 0.3699 m/s (2.9 %) with the models
+    // before them, whose ungated tracker stalled legs at grid rows, 0.380 against 0.372 m/s (2.2 %) with an
+    // earlier set: within 2 %, so a stall fails.
     let frames = walk_away(0.4);
     let tail = &frames[15..];
     let (mean, slope) = (mean_vy(tail), slope_of_positions(tail));
@@ -268,7 +271,7 @@ fn reported_velocity_matches_the_reported_positions() {
         "legs walking away must move away: slope {slope} m/s"
     );
     assert!(
-        (mean - slope).abs() <= 0.05 * slope,
+        (mean - slope).abs() <= 0.02 * slope,
         "mean reported vy {mean} m/s vs the positions' slope {slope} m/s"
     );
 }
