@@ -461,3 +461,18 @@ def test_tracked_gait_windows_add_the_cnn_alone_when_asked(segments: list[D.Segm
             both["val_tracked"] == []
             and len(_gait_sequences(bundle, cfg, Data([], segments, [], []))["val_tracked"]) == 2
         )
+
+
+def test_tracked_gait_windows_follow_the_trackers_gate(segments: list[D.Segment]) -> None:
+    cfg = tiny_config()
+    bundle = tiny_bundle()
+    points = segments[0].points
+    ungated = decode(TorchRunner(bundle).track(points))
+    sure = TorchRunner(bundle, cnn_only=True).track(points).reshape(len(points), 49, 2, 3)[..., 0].max(1)
+    bundle.rnn.gate = cfg.tracker.gate = float(np.median(sure))  # the gate acts on about half the legs
+    bundle.rnn.train()  # as the tracker stage leaves it: the gait stage's windows must still be gated
+    tracked = _gait_sequences(bundle, cfg, Data(segments, [], [], []))["tracked"]
+    first = next(s for s in tracked if s.name == f"{segments[0].name}#tracked")
+    gated = decode(TorchRunner(bundle).track(points))
+    np.testing.assert_allclose(first.centers, gated, atol=1e-5)
+    assert not np.allclose(gated, ungated, atol=1e-3)
