@@ -173,7 +173,18 @@ fn pty_unplug_is_a_dead_link_then_survived_by_reopening_the_link() {
     };
     let mut sup = Supervisor::new(move || serial(&path), quick);
     let room = expected_ranges(Model::Ubg04lxF01);
-    let seen = watch(&mut sup, 12, |scan| assert_eq!(scan.ranges, room));
+    // The simulator re-creates the link after each unplug; an open that comes before it is a retry
+    // (seen on a loaded machine before the first connection). Retries are left out; every other
+    // event keeps its order, and the retries stay few.
+    let mut seen = Vec::new();
+    let mut retries = 0;
+    while seen.len() < 12 {
+        match watch(&mut sup, 1, |scan| assert_eq!(scan.ranges, room)).remove(0) {
+            Seen::Retry { .. } => retries += 1,
+            event => seen.push(event),
+        }
+        assert!(retries <= 20, "{retries} retries: {seen:?}");
+    }
     let short: Vec<&str> = seen
         .iter()
         .map(|s| match s {
