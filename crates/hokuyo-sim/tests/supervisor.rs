@@ -174,7 +174,7 @@ fn pty_unplug_is_a_dead_link_then_survived_by_reopening_the_link() {
     let mut sup = Supervisor::new(move || serial(&path), quick);
     let room = expected_ranges(Model::Ubg04lxF01);
     // The simulator re-creates the link after each unplug; an open that comes before it is a retry
-    // (seen on a loaded machine before the first connection). Retries are left out; every other
+    // (seen once in a CI run, before the first connection). Retries are left out; every other
     // event keeps its order, and the retries stay few.
     let mut seen = Vec::new();
     let mut retries = 0;
