@@ -208,8 +208,9 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
         )
     tracker_spec["cnn_head"] = config["cnn"].get("head", "fc")  # fc (thesis) | conv (cell-aligned, per cell)
     tracker_spec["cnn_conv2"] = config["cnn"].get("conv2", "full")  # full | separable | pooled
-    # inside the graph: a leg whose best CNN cell is at least this confident keeps the CNN's values (0: off)
-    tracker_spec["gate"] = float(config["tracker"].get("gate", 0.0))
+    # inside the graph: a leg whose best CNN cell is at least this confident keeps the CNN's values (0: off);
+    # read from the exported module, so the spec says what the graph does
+    tracker_spec["gate"] = float(b.rnn.gate)
     box = list(ltgad.DEFAULT_BOX)
     spec = {
         "format": SPEC_FORMAT,
