@@ -135,6 +135,30 @@ def stride_apart(
     return out, np.where(ok[:, None], moved_c, centers).astype(np.float32)
 
 
+def blackout(
+    points: np.ndarray, centers: np.ndarray, rng: np.random.Generator, share: float, max_frames: int
+) -> np.ndarray:
+    """Hidden legs on real motion: for each leg, stretches of 2..`max_frames` consecutive frames, together about
+    `share` of its frames, in which its points (within NEAR of its centre and nearer to it than to the other
+    leg) are removed, as when the other leg or the walker's frame hides it; the labels stay. (F, P, 2) points,
+    (F, 4) centres."""
+    n = len(points)
+    if share <= 0 or n == 0:
+        return points
+    dist = np.stack([np.linalg.norm(points - centers[:, None, 2 * k : 2 * k + 2], axis=-1) for k in (0, 1)], -1)
+    hide = np.zeros((n, 2), bool)
+    mean_len = (2 + max_frames) / 2
+    for leg in (0, 1):
+        for _ in range(rng.poisson(share * n / mean_len)):
+            length = int(rng.integers(2, max_frames + 1))
+            start = int(rng.integers(0, max(1, n - length + 1)))
+            hide[start : start + length, leg] = True
+    with np.errstate(invalid="ignore"):
+        own = [(dist[..., k] < NEAR) & (dist[..., k] <= dist[..., 1 - k]) & hide[:, [k]] for k in (0, 1)]
+    gone = own[0] | own[1]
+    return np.where(gone[..., None], np.nan, points).astype(np.float32)
+
+
 def quantise_x(points: np.ndarray, step: float) -> np.ndarray:
     """Points with x rounded to multiples of `step` m (the real recordings: 0.01); step 0 = unchanged."""
     if step <= 0:

@@ -131,6 +131,11 @@ class DataConfig:
     stride_p: float = 0.3
     stride_m: float = 0.2
     quantise_x: float = 0.01  # round synthetic points' x to this step (m); the real recordings use 0.01
+    # the tracker's augmented real copies (variants >= 2) only: about this share of each leg's frames, in stretches of
+    # 2..blackout_frames frames, lose the leg's points (`augment.blackout`): hidden legs on real motion, which the
+    # simulated occlusion walks alone teach on simulated motion; 0 = off
+    blackout: float = 0.0
+    blackout_frames: int = 40
 
 
 @dataclass
@@ -187,6 +192,11 @@ class RunConfig:
     # per-window tempo: the window is resampled in time by a factor drawn log-uniformly from
     # [1 / (1 + gait_tempo), 1 + gait_tempo] (faster and slower walking; labels from the nearest frame)
     gait_tempo: float = 0.0
+    # per-window double-support length: the window's double-support frames resampled to last a factor drawn
+    # log-uniformly from [1 / (1 + gait_ds_warp), 1 + gait_ds_warp] as long, its single-support frames so that
+    # the window keeps its duration (`gait_stage.ds_warp_positions`): the same walks with shorter and longer
+    # double supports, so that their length must be read from the legs, not assumed; 0 = off
+    gait_ds_warp: float = 0.0
     # resample every gait window from its recording's frame period to the gait graph's (25 ms), as the runtime feeds
     # the graph whatever the sensor: the simulated walks are a UBG-04LX-F01's 28 ms frames, the real recordings 25 ms
     gait_clock: bool = False

@@ -55,6 +55,9 @@ class Segment:
         )
 
 
+DOUBLE_SUPPORT_CLASSES = (0, 2)  # class indices of LDS and RDS (`gait_classes`)
+
+
 def gait_classes(codes: np.ndarray) -> np.ndarray:
     """File codes 1..4 -> class indices 0..3; 0 (unlabelled) -> -1 (the binding's `ltgad.gait_classes`)."""
     return np.asarray(ltgad.gait_classes(np.ascontiguousarray(codes, np.uint8)))
@@ -367,5 +370,6 @@ def augmented_segment(seg: Segment, variant: int, rng: np.random.Generator, cfg:
         if cfg.range_thinning:
             pts = A.thin_by_range(seg.points, pts, rng)  # mirroring keeps every point's range
         pts, cen = A.perturb(pts, cen, seg.labelled, rng, cfg, per_frame=False)
+        pts = A.blackout(pts, cen, rng, cfg.blackout, cfg.blackout_frames)
     hidden = None if seg.hidden is None else (mirror_legs(seg.hidden) if mirror else seg.hidden)
     return Segment(f"{seg.name}#v{variant}", pts, cen, gait, seg.labelled, hidden, seg.synthetic, seg.period_ms)

@@ -246,16 +246,13 @@ def double_support(
     if not frames:
         return {**out, "annotated": float("nan"), "predicted": float("nan")}
     lg_all, true_all = np.concatenate(lg), np.concatenate(true)
-    ds = np.array(DOUBLE_SUPPORT_CLASSES)
+    ds = np.array(D.DOUBLE_SUPPORT_CLASSES)
     out["annotated"] = float(np.isin(true_all, ds).mean())
     out["predicted"] = float(np.isin(lg_all.argmax(-1), ds).mean())
     if class_weights is not None:
         bias = np.log(np.clip(np.asarray(class_weights, np.float64), 1e-6, None))
         out["predicted_unweighted"] = float(np.isin((lg_all - bias).argmax(-1), ds).mean())
     return out
-
-
-DOUBLE_SUPPORT_CLASSES = (0, 2)  # LDS, RDS
 
 
 def load_recordings(paths: list[str]) -> list[tuple[str, list[D.Segment], list[D.Segment]]]:

@@ -106,6 +106,27 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
     }
 
 
+MAX_SS_SQUEEZE = 2.0  # single-support frames are at most this many times faster under `gait_ds_warp`
+
+
+def ds_warp_positions(codes: np.ndarray, stretch: float, tempo: float, length: int) -> np.ndarray:
+    """Source-frame positions (fractional, ascending, at most `length`; a step belongs to the frame at its floor)
+    of a window whose double-support frames last `stretch` times as long and whose single-support frames are
+    squeezed or stretched so that the window's labelled frames keep their total duration (a stride keeps its
+    time, its double-support share changes); unlabelled frames keep theirs; `tempo` source frames per step on
+    top. `codes`: the source frames' gait file codes."""
+    cls = D.gait_classes(np.asarray(codes))
+    ds = np.isin(cls, D.DOUBLE_SUPPORT_CLASSES)
+    ss = (cls >= 0) & ~ds
+    d = ds.sum() / max(1, ds.sum() + ss.sum())
+    squeeze = (1.0 - d * stretch) / (1.0 - d) if d < 1.0 else 1.0
+    squeeze = float(np.clip(squeeze, 1.0 / MAX_SS_SQUEEZE, MAX_SS_SQUEEZE))
+    steps = np.where(ds, stretch, np.where(ss, squeeze, 1.0)) / tempo  # graph steps each source frame lasts
+    t = np.concatenate([[0.0], np.cumsum(steps[:-1])])  # when each source frame starts, in graph steps
+    out = np.arange(length, dtype=np.float64)
+    return np.interp(out[out <= t[-1]], t, np.arange(len(codes), dtype=np.float64))
+
+
 def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: RunConfig, noise: bool):
     """A training window of `length` frames of `seg`: centres (length, 4) and classes (padding -1), mirrored,
     resampled in time (`gait_tempo`; `gait_clock`: from the segment's period to the graph's), with the legs'
@@ -115,10 +136,19 @@ def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: Run
         tempo = float(np.exp(rng.uniform(-np.log1p(cfg.gait_tempo), np.log1p(cfg.gait_tempo))))
     if cfg.gait_clock:  # source frames per graph step
         tempo *= GAIT_PERIOD_MS / seg.period_ms
-    span = int(np.ceil((length - 1) * tempo)) + 1
+    stretch = 1.0
+    if cfg.gait_ds_warp > 0:
+        stretch = float(np.exp(rng.uniform(-np.log1p(cfg.gait_ds_warp), np.log1p(cfg.gait_ds_warp))))
+    span = int(np.ceil((length - 1) * tempo * (1.0 if stretch == 1.0 else MAX_SS_SQUEEZE))) + 1
     start = int(rng.integers(0, max(1, len(seg) - span + 1)))
     c, g = np.asarray(seg.centers[start : start + span]), np.asarray(seg.gait[start : start + span])
-    if tempo != 1.0:
+    if stretch != 1.0:
+        at = ds_warp_positions(g, stretch, tempo, length)
+        i0 = np.floor(at + 1e-9).astype(int)  # + 1e-9: a step on a frame's start is that frame's
+        i1 = np.minimum(i0 + 1, len(c) - 1)
+        a = (at - i0)[:, None]
+        c, g = (1 - a) * c[i0] + a * c[i1], g[i0]  # a step's label: the source frame whose time holds it
+    elif tempo != 1.0:
         at = np.arange(length) * tempo
         at = at[at <= len(c) - 1]
         i0 = np.floor(at).astype(int)

@@ -13,6 +13,8 @@ import ltgad
 import torch
 import torch.nn.functional as F
 
+from .data import DOUBLE_SUPPORT_CLASSES
+
 CELLS = ltgad.GRID_CELLS
 LEGS = ltgad.LEGS
 K = ltgad.VALUES_PER_LEG  # confidence, row offset, col offset
@@ -87,9 +89,6 @@ def gait_loss(logits: torch.Tensor, labels: torch.Tensor, weights: torch.Tensor)
     return F.cross_entropy(logits.reshape(-1, logits.shape[-1]), labels.reshape(-1), weight=weights, ignore_index=-1)
 
 
-DOUBLE_SUPPORT = (0, 2)  # class indices of LDS and RDS
-
-
 def double_support_loss(
     logits: torch.Tensor, labels: torch.Tensor, weights: torch.Tensor, min_frames: int = 16
 ) -> torch.Tensor:
@@ -105,7 +104,7 @@ def double_support_loss(
     if not bool(keep.any()):
         return logits.sum() * 0.0
     p = torch.softmax(logits - torch.log(weights.clamp_min(1e-6)), dim=-1)
-    ds = list(DOUBLE_SUPPORT)
+    ds = list(DOUBLE_SUPPORT_CLASSES)
     pred = (p[..., ds].sum(-1) * m).sum(-1) / n.clamp_min(1.0)
     true = ((labels == ds[0]) | (labels == ds[1])).to(logits.dtype).mul(m).sum(-1) / n.clamp_min(1.0)
     return ((pred - true) ** 2)[keep].mean()

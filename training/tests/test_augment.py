@@ -116,6 +116,30 @@ def test_legs_moved_apart_carry_their_points_and_leave_clutter(rng: np.random.Ge
     np.testing.assert_array_equal(A.stride_apart(points, close, rng, 1.0, 0.2, 0.05)[1], close)
 
 
+def test_blackout_hides_one_leg_in_stretches_and_keeps_the_other_and_the_labels(rng: np.random.Generator) -> None:
+    right = [[-0.12, 0.50], [-0.10, 0.49], [-0.08, 0.50]]
+    left = [[0.08, 0.50], [0.10, 0.49], [0.12, 0.50]]
+    clutter = [[0.40, 1.10]]
+    n = 4000
+    points = np.repeat(np.array([right + left + clutter], np.float32), n, 0)
+    centers = np.tile(np.array([[-0.10, 0.52, 0.10, 0.52]], np.float32), (n, 1))
+    p = A.blackout(points, centers, rng, 0.2, 40)
+    gone = np.isnan(p[..., 0])
+    right_gone, left_gone = gone[:, :3], gone[:, 3:6]
+    # a leg loses all its points or none, the clutter point is never touched
+    assert (right_gone.all(1) == right_gone.any(1)).all() and (left_gone.all(1) == left_gone.any(1)).all()
+    assert not gone[:, 6].any()
+    hidden = np.stack([right_gone.all(1), left_gone.all(1)], 1)
+    # about the share asked for (stretches may overlap: 1 - exp(-0.2) = 18 %), in stretches of 2..40 frames
+    assert 0.12 < hidden.mean() < 0.22
+    for leg in (0, 1):
+        edges = np.flatnonzero(np.diff(np.r_[0, hidden[:, leg].astype(int), 0]))
+        lengths = edges[1::2] - edges[::2]
+        assert lengths.min() >= 2
+    np.testing.assert_array_equal(p[~gone], points[~gone])
+    np.testing.assert_array_equal(A.blackout(points, centers, rng, 0.0, 40), points)  # off: unchanged
+
+
 def test_quantised_simulation_matches_the_recordings_steps() -> None:
     cfg = tiny_config().data
     cfg.quantise_x = 0.01

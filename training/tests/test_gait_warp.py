@@ -1,0 +1,56 @@
+"""Gait windows whose double supports are made shorter or longer (`gait_ds_warp`)."""
+
+from __future__ import annotations
+
+import numpy as np
+from tiny_models import tiny_config
+
+from ltgad_train import data as D
+from ltgad_train.gait_stage import _gait_window, ds_warp_positions
+
+
+def _walk(n: int) -> D.Segment:
+    """Left leg moving 1 mm per frame along y (its y names the source frame); gait codes 1..4 in turn, 7 frames
+    each, so half the frames are double support (codes 1 and 3)."""
+    t = np.arange(n, dtype=np.float32)
+    centers = np.stack([np.full(n, -0.1), np.full(n, 0.8), np.full(n, 0.12), 0.3 + 0.001 * t], 1).astype(np.float32)
+    gait = (np.arange(n) // 7 % 4 + 1).astype(np.int64)
+    return D.Segment("walk", np.zeros((n, 1, 2), np.float32), centers, gait, np.ones(n, bool), None, False)
+
+
+def _ds_share(codes: np.ndarray) -> float:
+    cls = D.gait_classes(codes)
+    return float(np.isin(cls[cls >= 0], D.DOUBLE_SUPPORT_CLASSES).mean())
+
+
+def test_stretched_double_supports_change_their_share_and_keep_the_strides_time() -> None:
+    codes = _walk(2800).gait
+    for stretch in (1.2, 1 / 1.2):
+        want = 0.5 * stretch  # the duration is kept, so the share scales with the stretch
+        at = ds_warp_positions(codes, stretch, 0.1, 20000)  # 10 steps per frame: fine enough to count time
+        assert len(at) == 20000 and np.all(np.diff(at) > 0)
+        assert abs(_ds_share(codes[np.floor(at + 1e-9).astype(int)]) - want) < 0.01
+        assert abs(at[-1] - 2000) < 15  # a stride keeps its duration: 20000 steps still cover about 2000 frames
+    np.testing.assert_allclose(ds_warp_positions(codes, 1.0, 1.0, 100), np.arange(100))
+    np.testing.assert_allclose(ds_warp_positions(codes, 1.0, 2.0, 100), np.arange(100) * 2.0)  # tempo on top
+    # unlabelled frames keep their own duration
+    np.testing.assert_allclose(ds_warp_positions(np.zeros(50, np.int64), 1.5, 1.0, 30), np.arange(30))
+
+
+def test_warped_windows_keep_labels_with_their_frames_and_vary_the_double_support() -> None:
+    cfg = tiny_config()
+    cfg.data.mirror_p = 0.0
+    cfg.gait_ds_warp = 0.5
+    seg = _walk(600)
+    shares = []
+    for seed in range(30):
+        c, y = _gait_window(seg, 128, np.random.default_rng(seed), cfg, noise=False)
+        assert c.shape == (128, 4) and y.shape == (128,)
+        source = (c[:, 3] - 0.3) / 0.001  # the source frame each step was resampled from
+        assert np.all(np.diff(source) > 0)
+        np.testing.assert_array_equal(y, D.gait_classes(seg.gait[np.floor(source + 1e-3).astype(int)]))
+        shares.append(float(np.isin(y, D.DOUBLE_SUPPORT_CLASSES).mean()))
+    assert min(shares) < 0.42 and max(shares) > 0.58, f"double-support shares {min(shares):.2f}..{max(shares):.2f}"
+    cfg.gait_ds_warp = 0.0  # off: the window is the plain one
+    c, y = _gait_window(seg, 128, np.random.default_rng(0), cfg, noise=False)
+    np.testing.assert_allclose(np.diff((c[:, 3] - 0.3) / 0.001), 1.0, atol=1e-3)
