@@ -225,6 +225,9 @@ class RunConfig:
     # weight of the double-support loss: per window, (predicted - annotated share of LDS + RDS frames)^2, the
     # predicted share from the class-unweighted probabilities (what the phase decoder reads)
     gait_ds_loss: float = 0.0
+    # the gait loss weighs each class by its inverse frequency (the thesis); false: plain cross-entropy (every
+    # weight 1, recorded so in the spec), whose probabilities need no undoing before the phase decoder
+    gait_class_weights: bool = True
 
 
 def _words(text: str) -> tuple[str, ...]:

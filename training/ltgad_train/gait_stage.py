@@ -187,7 +187,7 @@ def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bo
     feats = bundle.gait.features(torch.from_numpy(ann))
     bundle.gait.set_normalisation(feats.mean(0), feats.std(0))
     labels = np.concatenate([D.gait_classes(s.gait[s.gait > 0]) for k in train_keys for s in seqs[k]])
-    weights = class_weights(torch.from_numpy(labels))
+    weights = class_weights(torch.from_numpy(labels)) if cfg.gait_class_weights else torch.ones(len(ltgad.GAIT_STATES))
     st = cfg.train_gait
 
     def step(rng: np.random.Generator) -> tuple[torch.Tensor, dict[str, float]]:

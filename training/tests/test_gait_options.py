@@ -1,12 +1,16 @@
-"""Gait windows whose double supports are made shorter or longer (`gait_ds_warp`)."""
+"""Gait-stage options: windows whose double supports are shorter or longer (`gait_ds_warp`), class weights."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
-from tiny_models import tiny_config
+import pytest
+from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
-from ltgad_train.gait_stage import _gait_window, ds_warp_positions
+from ltgad_train.gait_stage import _gait_window, ds_warp_positions, stage_gait
+from ltgad_train.train import Data
 
 
 def _walk(n: int) -> D.Segment:
@@ -54,3 +58,17 @@ def test_warped_windows_keep_labels_with_their_frames_and_vary_the_double_suppor
     cfg.gait_ds_warp = 0.0  # off: the window is the plain one
     c, y = _gait_window(seg, 128, np.random.default_rng(0), cfg, noise=False)
     np.testing.assert_allclose(np.diff((c[:, 3] - 0.3) / 0.001), 1.0, atol=1e-3)
+
+
+@pytest.mark.parametrize("weighted", [True, False])
+def test_gait_stage_weighs_classes_only_when_asked(segments: list[D.Segment], tmp_path: Path, weighted: bool) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_mix = "synthetic=1"
+    cfg.gait_class_weights = weighted
+    cfg.train_gait.max_steps, cfg.train_gait.eval_every, cfg.train_gait.seq_len = 2, 2, 32
+    summary = stage_gait(tiny_bundle(), cfg, Data([], [], list(segments), []), tmp_path, resume=False)
+    w = np.array(summary["class_weights"])
+    if weighted:  # inverse class frequency: double supports are rarer than single supports in a walk
+        assert w[list(D.DOUBLE_SUPPORT_CLASSES)].min() > w[[1, 3]].max()
+    else:
+        np.testing.assert_array_equal(w, np.ones(4))
