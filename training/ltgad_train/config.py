@@ -79,6 +79,9 @@ class LossConfig:
 
     alpha: float = 5.0  # detection-loss weight (thesis: 5)
     beta: float = 0.1  # association-loss weight for the tracker (0.1 English text, 0.01 Greek summary)
+    # CNN stage: weight of the mirror self-consistency loss (`losses.mirror_consistency_loss`): the first half of
+    # every batch also runs through the CNN mirrored, and its mirrored grid should be the frame's own; 0 = off
+    mirror: float = 0.0
 
 
 @dataclass

@@ -75,6 +75,24 @@ def grid_loss(
     return loss, parts
 
 
+def mirror_grid(grid: torch.Tensor) -> torch.Tensor:
+    """The grid of the mirror image (x -> -x; the raster's columns reversed, as the box is symmetric in x):
+    cell columns reversed, legs swapped (`ltgad.MIRRORED_LEG_SLOTS`), column offsets o -> 1 - o. (..., 294)."""
+    g = grid.reshape(*grid.shape[:-1], CELLS, CELLS, LEGS, K).flip(-3)[..., list(ltgad.MIRRORED_LEG_SLOTS), :]
+    return torch.cat([g[..., :2], 1.0 - g[..., 2:]], -1).reshape(grid.shape)
+
+
+def mirror_consistency_loss(grid: torch.Tensor, grid_of_mirror: torch.Tensor, alpha: float) -> torch.Tensor:
+    """Mean over frames of how far a frame's grid is from the mirrored grid of its mirror image: the squared
+    confidence differences summed over cells plus `alpha` times the squared distance of the decoded centres
+    (cell units), as in `grid_loss`. No labels needed; both grids get gradients. (B, 294) each."""
+    other = mirror_grid(grid_of_mirror)
+    shape = (*grid.shape[:-1], CELLS, CELLS, LEGS, K)
+    conf = ((grid.reshape(shape)[..., 0] - other.reshape(shape)[..., 0]) ** 2).sum(dim=(-1, -2, -3))
+    det = ((decode_cells(grid) - decode_cells(other)) ** 2).sum(dim=(-1, -2))
+    return (conf + alpha * det).mean()
+
+
 def class_weights(labels: torch.Tensor, classes: int = len(ltgad.GAIT_STATES)) -> torch.Tensor:
     """Weights inversely proportional to class frequency (mean weight 1 over present classes)."""
     counts = torch.bincount(labels.flatten(), minlength=classes).to(torch.float64)

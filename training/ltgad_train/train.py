@@ -19,7 +19,7 @@ from .config import RunConfig, to_dict
 from .evaluate import TorchRunner, run_segments, tracking_of
 from .fit import fit
 from .gait_stage import stage_gait
-from .losses import grid_loss
+from .losses import grid_loss, mirror_consistency_loss
 from .model import Bundle, load_checkpoint, save_checkpoint
 
 
@@ -83,7 +83,14 @@ def stage_cnn(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: boo
 
     def step(rng: np.random.Generator) -> tuple[torch.Tensor, dict[str, float]]:
         b = D.frame_batch(pools, cfg.train_cnn.batch, rng, cfg.data)
-        return grid_loss(bundle.cnn(b.raster), b.conf, b.cells, b.mask, cfg.loss.alpha)
+        if cfg.loss.mirror <= 0:
+            return grid_loss(bundle.cnn(b.raster), b.conf, b.cells, b.mask, cfg.loss.alpha)
+        n, half = len(b.raster), len(b.raster) // 2  # one forward pass: the batch, then its first half mirrored
+        y = bundle.cnn(torch.cat([b.raster, b.raster[:half].flip(-1)]))
+        loss, parts = grid_loss(y[:n], b.conf, b.cells, b.mask, cfg.loss.alpha)
+        mc = mirror_consistency_loss(y[:half], y[n:], cfg.loss.alpha)
+        loss = loss + cfg.loss.mirror * mc
+        return loss, {**parts, "mirror": float(mc.detach()), "loss": float(loss.detach())}
 
     runner = TorchRunner(bundle, cnn_only=True)
     return fit(

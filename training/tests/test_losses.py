@@ -7,7 +7,15 @@ import numpy as np
 import pytest
 import torch
 
-from ltgad_train.losses import class_weights, decode_cells, gait_loss, grid_loss
+from ltgad_train import data as D
+from ltgad_train.losses import (
+    class_weights,
+    decode_cells,
+    gait_loss,
+    grid_loss,
+    mirror_consistency_loss,
+    mirror_grid,
+)
 
 
 def _targets(centers: np.ndarray) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -95,3 +103,36 @@ def test_decode_cells_has_the_rust_decoders_nan_and_tie_rule(rng: np.random.Gene
     np.testing.assert_allclose(ltgad.cells_to_centers(cells), centers, atol=1e-6)
     np.testing.assert_allclose(cells[1, 2:], grid[1, 0, 0, 1, 1:], atol=1e-6)
     np.testing.assert_allclose(cells[2, :2], grid[2, 0, 0, 0, 1:], atol=1e-6)
+
+
+def _mirror(points: np.ndarray, centers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    m = ltgad.mirror(points.astype(np.float32), centers.astype(np.float32), np.zeros(len(centers), np.uint8))
+    return np.asarray(m[0]), np.asarray(m[1])
+
+
+def test_mirror_grid_is_the_grid_of_the_mirror_image(rng: np.random.Generator) -> None:
+    x, y = rng.uniform(-0.45, 0.45, (50, 2)), rng.uniform(0.25, 1.15, (50, 2))
+    centers = np.column_stack([x[:, 0], y[:, 0], x[:, 1], y[:, 1]]).astype(np.float32)
+    points = centers.reshape(-1, 2, 2)
+    mp, mc = _mirror(points, centers)
+    grid = torch.from_numpy(np.asarray(ltgad.encode_labels(centers)))
+    want = torch.from_numpy(np.asarray(ltgad.encode_labels(mc)))
+    got = mirror_grid(grid)
+    # the same confidences everywhere and the same decoded centres (empty cells' offsets carry nothing)
+    np.testing.assert_array_equal(got.view(-1, 7, 7, 2, 3)[..., 0].numpy(), want.view(-1, 7, 7, 2, 3)[..., 0].numpy())
+    np.testing.assert_allclose(decode_cells(got).numpy(), decode_cells(want).numpy(), atol=1e-5)
+    np.testing.assert_allclose(mirror_grid(mirror_grid(grid)).numpy(), grid.numpy(), atol=1e-6)
+    # the raster of the mirror image is the raster with its columns reversed (the box is symmetric in x)
+    np.testing.assert_array_equal(D.rasters(points)[..., ::-1], D.rasters(mp))
+
+
+def test_mirror_consistency_is_zero_for_an_equivariant_pair_and_grows_with_disagreement(
+    rng: np.random.Generator,
+) -> None:
+    grid = torch.from_numpy(np.asarray(ltgad.encode_labels(np.array([[-0.1, 0.5, 0.12, 0.7]], np.float32))))
+    grid = grid + 0.05 * torch.from_numpy(rng.standard_normal(grid.shape).astype(np.float32))
+    assert float(mirror_consistency_loss(grid, mirror_grid(grid), 5.0)) < 1e-10
+    moved = mirror_grid(grid).clone()
+    moved.view(1, 7, 7, 2, 3)[..., 2] += 0.1  # every column offset of the mirror's grid 0.1 cell off
+    # the decoded centres differ by 0.1 cell along the columns for both legs: 5 * 2 * 0.01
+    assert float(mirror_consistency_loss(grid, moved, 5.0)) == pytest.approx(0.1, rel=1e-4)
