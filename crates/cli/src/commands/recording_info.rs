@@ -31,9 +31,10 @@ pub struct Info {
     pub duration_s: f64,
     /// Scans.
     pub scans: u64,
-    /// Median time between scans, ms.
+    /// Mean time between consecutive scans outside the gaps (host clock), ms: a burst of late
+    /// deliveries averages out, where the median of the intervals reads short.
     pub scan_period_ms: f64,
-    /// Pauses between scans longer than 1.5 scan periods.
+    /// Pauses between scans longer than 1.5 times the median interval.
     pub gaps: u64,
     /// The longest of them, ms.
     pub longest_gap_ms: f64,
@@ -184,8 +185,9 @@ pub fn inspect(file: &Path) -> anyhow::Result<Info> {
         let mut sorted = periods.clone();
         sorted.sort_unstable();
         let median = sorted[sorted.len() / 2];
-        info.scan_period_ms = median as f64 / 1e6;
         let limit = median + median / 2;
+        let steady: Vec<u64> = periods.iter().copied().filter(|&p| p <= limit).collect();
+        info.scan_period_ms = steady.iter().sum::<u64>() as f64 / steady.len() as f64 / 1e6;
         info.gaps = gaps_over(limit, &periods) as u64;
         periods.retain(|&p| p > limit);
         info.longest_gap_ms = periods.iter().max().map_or(0.0, |&p| p as f64 / 1e6);
