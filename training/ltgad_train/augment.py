@@ -138,10 +138,10 @@ def stride_apart(
 def blackout(
     points: np.ndarray, centers: np.ndarray, rng: np.random.Generator, share: float, max_frames: int
 ) -> np.ndarray:
-    """Hidden legs on real motion: for each leg, stretches of 2..`max_frames` consecutive frames, together about
-    `share` of its frames, in which its points (within NEAR of its centre and nearer to it than to the other
-    leg) are removed, as when the other leg or the walker's frame hides it; the labels stay. (F, P, 2) points,
-    (F, 4) centres."""
+    """Hidden legs on real motion: for each leg, stretches of 2..`max_frames` consecutive frames drawn to cover
+    about `share` of its frames (less where two overlap), in which its points (within NEAR of its centre and
+    nearer to it than to the other leg) are removed, as when the other leg or the walker's frame hides it; the
+    labels stay. (F, P, 2) points, (F, 4) centres."""
     n = len(points)
     if share <= 0 or n == 0:
         return points

@@ -139,7 +139,9 @@ def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: Run
     stretch = 1.0
     if cfg.gait_ds_warp > 0:
         stretch = float(np.exp(rng.uniform(-np.log1p(cfg.gait_ds_warp), np.log1p(cfg.gait_ds_warp))))
-    span = int(np.ceil((length - 1) * tempo * (1.0 if stretch == 1.0 else MAX_SS_SQUEEZE))) + 1
+    # source frames a warped window may need: its fastest frames advance max(1 + warp, MAX_SS_SQUEEZE) per step
+    reach = 1.0 if stretch == 1.0 else max(1.0 + cfg.gait_ds_warp, MAX_SS_SQUEEZE)
+    span = int(np.ceil((length - 1) * tempo * reach)) + 1
     start = int(rng.integers(0, max(1, len(seg) - span + 1)))
     c, g = np.asarray(seg.centers[start : start + span]), np.asarray(seg.gait[start : start + span])
     if stretch != 1.0:
