@@ -34,6 +34,10 @@ class CNNConfig:
     # | pooled (the first max-pool moved before it, so it runs at 28 x 28: 1.8 M; a wider receptive field). The
     # recipe's since the models of 2026-12-22's second set: LOSO tracking equal, gait better, 27 % less per scan
     conv2: str = "pooled"
+    # mirror averaging (an inference rule, like the tracker's gate: off in training): in eval mode the CNN also
+    # runs on the mirrored raster and its grid is the mean of the frame's grid and the mirrored grid of the
+    # mirror image (`model.mirror_grid`), so the detector is exactly mirror-equivariant; twice the convolutions
+    mirror_average: bool = False
 
 
 @dataclass

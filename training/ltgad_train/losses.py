@@ -14,6 +14,7 @@ import torch
 import torch.nn.functional as F
 
 from .data import DOUBLE_SUPPORT_CLASSES
+from .model import mirror_grid
 
 CELLS = ltgad.GRID_CELLS
 LEGS = ltgad.LEGS
@@ -73,13 +74,6 @@ def grid_loss(
         parts["assoc"] = float(assoc.detach())
     parts["loss"] = float(loss.detach())
     return loss, parts
-
-
-def mirror_grid(grid: torch.Tensor) -> torch.Tensor:
-    """The grid of the mirror image (x -> -x; the raster's columns reversed, as the box is symmetric in x):
-    cell columns reversed, legs swapped (`ltgad.MIRRORED_LEG_SLOTS`), column offsets o -> 1 - o. (..., 294)."""
-    g = grid.reshape(*grid.shape[:-1], CELLS, CELLS, LEGS, K).flip(-3)[..., list(ltgad.MIRRORED_LEG_SLOTS), :]
-    return torch.cat([g[..., :2], 1.0 - g[..., 2:]], -1).reshape(grid.shape)
 
 
 def mirror_consistency_loss(grid: torch.Tensor, grid_of_mirror: torch.Tensor, alpha: float) -> torch.Tensor:

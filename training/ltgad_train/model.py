@@ -101,8 +101,14 @@ class CNN(nn.Module):
         else:
             raise ValueError(f"cnn.head must be fc or conv, got {cfg.head!r}")
 
+        self.mirror_average = cfg.mirror_average
+
     def forward(self, raster: torch.Tensor) -> torch.Tensor:
-        return self.head(self.features(raster))
+        if not self.mirror_average or self.training:
+            return self.head(self.features(raster))
+        n = raster.shape[0]  # one pass over the frames and their mirror images
+        both = self.head(self.features(torch.cat([raster, raster.flip(-1)])))
+        return 0.5 * (both[:n] + mirror_grid(both[n:]))
 
     def fold_batchnorm(self) -> CNN:
         """Fold every eval-mode BatchNorm into the conv before it (in place; for export)."""
@@ -119,6 +125,14 @@ class CNN(nn.Module):
                 i += 1
         self.features = nn.Sequential(*folded)
         return self
+
+
+def mirror_grid(grid: torch.Tensor) -> torch.Tensor:
+    """The grid of the mirror image (x -> -x; the raster's columns reversed, as the box is symmetric in x):
+    cell columns reversed, legs swapped (`ltgad.MIRRORED_LEG_SLOTS`), column offsets o -> 1 - o. (..., 294)."""
+    cells, legs, k = ltgad.GRID_CELLS, ltgad.LEGS, ltgad.VALUES_PER_LEG
+    g = grid.reshape(*grid.shape[:-1], cells, cells, legs, k).flip(-3)[..., list(ltgad.MIRRORED_LEG_SLOTS), :]
+    return torch.cat([g[..., :2], 1.0 - g[..., 2:]], -1).reshape(grid.shape)
 
 
 class ConvHead(nn.Module):

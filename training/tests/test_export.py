@@ -277,3 +277,46 @@ def test_gated_tracker_exports_its_gate_and_keeps_parity(tmp_path: Path, segment
         )
     spec = json.loads((tmp_path / "model-spec.json").read_text())
     assert spec["config"]["tracker"]["gate"] == spec["tracker"]["gate"] == cfg.tracker.gate
+
+
+def test_mirror_averaged_cnn_is_equivariant_and_keeps_parity_in_both_runtimes(
+    tmp_path: Path, segments: list[D.Segment]
+) -> None:
+    from ltgad_train.model import mirror_grid
+
+    seg = segments[0]
+    points = seg.points[:40]
+    mirrored = np.asarray(ltgad.mirror(points, seg.centers[:40], seg.gait[:40])[0], np.float32)
+    bundle = tiny_bundle(3)
+
+    def cnn_grids(x: np.ndarray) -> np.ndarray:
+        with torch.no_grad():
+            return TorchRunner(bundle, cnn_only=True).track(x)
+
+    def mirrored_back(grid: np.ndarray) -> np.ndarray:
+        return mirror_grid(torch.from_numpy(grid)).numpy()
+
+    plain, plain_of_mirror = cnn_grids(points), cnn_grids(mirrored)
+    assert np.abs(mirrored_back(plain_of_mirror) - plain).max() > 1e-2  # a random CNN is not equivariant
+    cfg = tiny_config()
+    cfg.cnn.mirror_average = bundle.cnn.mirror_average = True
+    averaged = cnn_grids(points)
+    np.testing.assert_allclose(mirrored_back(cnn_grids(mirrored)), averaged, atol=1e-5)
+    # the mean of the frame's grid and the mirrored grid of its mirror image
+    np.testing.assert_allclose(averaged, 0.5 * (plain + mirrored_back(plain_of_mirror)), atol=1e-5)
+    bundle.cnn.train()  # training runs the frames alone: one pass, the batch's own BatchNorm statistics
+    x = torch.from_numpy(D.rasters(points[:8]))
+    with torch.no_grad():  # the same dropout draws for both
+        torch.manual_seed(1)
+        trained = bundle.cnn(x)
+        torch.manual_seed(1)
+        np.testing.assert_allclose(trained, bundle.cnn.head(bundle.cnn.features(x)), atol=1e-6)
+    bundle.cnn.eval()
+    export(bundle, to_dict(cfg), tmp_path)
+    torch_grid = TorchRunner(bundle).track(points)
+    np.testing.assert_allclose(OnnxRunner(tmp_path).track(points), torch_grid, atol=1e-4)
+    rust = ltgad.Tracker(models=tmp_path)
+    rust_grid = np.stack([np.asarray(rust.push(p[np.isfinite(p).all(1)])["grid"]) for p in points])
+    np.testing.assert_allclose(rust_grid, torch_grid, atol=1e-4)
+    spec = json.loads((tmp_path / "model-spec.json").read_text())
+    assert spec["config"]["cnn"]["mirror_average"] is True
