@@ -38,6 +38,8 @@ class CNNConfig:
     # runs on the mirrored raster and its grid is the mean of the frame's grid and the mirrored grid of the
     # mirror image (`model.mirror_grid`), so the detector is exactly mirror-equivariant; twice the convolutions
     mirror_average: bool = False
+    conv1_kernel: int = 7  # the first conv's kernel (stride 2, "same"-padded; conv head only): 7 (thesis) | 5 | 3
+    convs28: int = 3  # 3 x 3 convs at 28 x 28 after the second conv (conv head only; the thesis: 3)
 
 
 @dataclass

@@ -58,13 +58,14 @@ class CNN(nn.Module):
         if cfg.head == "conv":
             # the same seven convs, "same"-padded, with a third max-pool: feature (i, j) is centred on grid
             # cell (i, j) (stride 16 px, receptive field 81 px), so one per-cell head fits every cell
+            if cfg.conv1_kernel not in (3, 5, 7) or cfg.convs28 < 1:
+                raise ValueError(f"cnn.conv1_kernel must be 3, 5 or 7 and cnn.convs28 at least 1, got {cfg}")
+            k1 = cfg.conv1_kernel
             self.features = nn.Sequential(
-                *_conv_block(1, f, 7, stride=2, padding=3),  # (N, f, 56, 56)
+                *_conv_block(1, f, k1, stride=2, padding=k1 // 2),  # (N, f, 56, 56)
                 *_conv2(f, cfg.conv2),  # (N, f, 56, 56); pooled: (N, f, 28, 28)
                 *([] if cfg.conv2 == "pooled" else [nn.MaxPool2d(2)]),  # (N, f, 28, 28)
-                *_conv_block(f, f, 3, padding=1),
-                *_conv_block(f, f, 3, padding=1),
-                *_conv_block(f, f, 3, padding=1),  # (N, f, 28, 28)
+                *[m for _ in range(cfg.convs28) for m in _conv_block(f, f, 3, padding=1)],  # (N, f, 28, 28)
                 nn.MaxPool2d(2),  # (N, f, 14, 14)
                 *_conv_block(f, f, 3, padding=1),
                 *_conv_block(f, f, 3, padding=1),  # (N, f, 14, 14)

@@ -215,7 +215,7 @@ def test_leg_velocities_stream_and_read_a_steady_drift(tmp_path: Path, walk_wind
 
 
 def _conv_multiply_adds(cnn: torch.nn.Module) -> int:
-    """Multiply-adds of the convolutions of `cnn.features` on one 112 x 112 raster."""
+    """Multiply-adds of the convolutions of `cnn.features` on one 112 x 112 raster (twice with mirror averaging)."""
     total, x = 0, torch.zeros(1, 1, 112, 112)
     for layer in cnn.features:
         y = layer(x)
@@ -223,7 +223,33 @@ def _conv_multiply_adds(cnn: torch.nn.Module) -> int:
             k = layer.kernel_size[0] * layer.kernel_size[1]
             total += y.numel() * layer.in_channels // layer.groups * k
         x = y
-    return total
+    return total * (2 if getattr(cnn, "mirror_average", False) else 1)
+
+
+def test_a_smaller_first_conv_and_fewer_28_px_convs_keep_the_grid_aligned_and_cost_less() -> None:
+    from ltgad_train.config import CNNConfig
+    from ltgad_train.model import CNN
+
+    shipped = _conv_multiply_adds(CNN(CNNConfig()))
+    assert 10e6 < shipped < 11e6, shipped
+    small = CNN(CNNConfig(conv1_kernel=5, convs28=1, mirror_average=True)).eval()
+    # conv 1: 2.46 -> 1.25 M, two 1.8 M convs fewer; both orientations: 2 x 5.75 M, within the 16.7 M budget
+    assert 11.0e6 < _conv_multiply_adds(small) < 12.0e6, _conv_multiply_adds(small)
+    assert small(torch.zeros(2, 1, 112, 112)).shape == (2, 294)
+    # a leg's points at the centre of grid cell (row 2, col 5) reach that cell's feature most (16 px per cell)
+    features = small.features.eval()
+    x = torch.zeros(1, 1, 112, 112)
+    x[..., 2 * 16 + 6 : 2 * 16 + 10, 5 * 16 + 6 : 5 * 16 + 10] = 1
+    with torch.no_grad():
+        for m in features.modules():
+            if isinstance(m, torch.nn.Conv2d):
+                m.weight.fill_(0.01)
+                m.bias.zero_()
+        f = features(x)[0, 0]
+    assert f.shape == (7, 7) and divmod(int(f.argmax()), 7) == (2, 5)
+    for bad in ({"conv1_kernel": 4}, {"convs28": 0}):
+        with pytest.raises(ValueError, match=r"cnn\.conv1_kernel"):
+            CNN(CNNConfig(**bad))
 
 
 def test_separable_conv2_costs_less_folds_exactly_and_runs_in_onnxruntime(tmp_path: Path) -> None:
