@@ -105,6 +105,29 @@ def test_simulate_options_reach_the_simulator():
     assert ltgad.simulate(5, sensor="UTM-30LX", crop_to_box=False).point_counts.max() > 300
 
 
+def test_a_support_swing_speed_moves_the_legs_and_keeps_the_labels():
+    plain = ltgad.simulate(1200, seed=5, clean=True, max_heading_deg=0, stance_fraction=0.65)
+    wide = ltgad.simulate(
+        1200, seed=5, clean=True, max_heading_deg=0, stance_fraction=0.65, support_swing_speed=1 / 3
+    )
+    np.testing.assert_array_equal(plain.gait, wide.gait)
+    moved = np.abs(np.asarray(plain.centers) - np.asarray(wide.centers)).max(axis=1)
+    ds = np.isin(np.asarray(plain.gait), (1, 3))
+    # the swings now start inside double support: its frames move most
+    assert np.median(moved[ds]) > 0.005 and np.median(moved[~ds]) < np.median(moved[ds])
+
+    def forward_in_double_support(rec: ltgad.Recording) -> float:
+        y = np.asarray(rec.centers)[
+            :, [1, 3]
+        ]  # the legs' y (m): a swinging leg's falls (it comes towards the laser)
+        return float((np.diff(y, axis=0) < -1e-3).any(axis=1)[ds[1:]].mean())  # faster than 1 mm per scan
+
+    # with r = 0 only the frames at a label's edge (9.6 % here); with r = 1/3 the swings' slow ends (39.7 %)
+    assert forward_in_double_support(plain) < 0.15 and forward_in_double_support(wide) > 0.3
+    with pytest.raises(ltgad.SimulationError, match="gait.support_swing_speed"):
+        ltgad.simulate(10, support_swing_speed=0.6)
+
+
 def test_simulate_turns_the_walker_only_when_asked():
     straight = ltgad.simulate(600, seed=4, max_heading_deg=0)
     turning = ltgad.simulate(600, seed=4, max_heading_deg=0, turn_every_s=6.0, turn_first_s=2.0, turn_deg=60)

@@ -106,6 +106,10 @@ class DataConfig:
     synthetic_fraction: float = 0.4  # share of synthetic frames in each training batch
     stance_min: float = 0.6  # simulated stance fraction range (real patients: about 0.68)
     stance_max: float = 0.75
+    # the swing leg's speed, as a share of its peak, at which the simulated labels change between double and single
+    # support (`ltgad.simulate(support_swing_speed=)`): 0 = the feet's contacts; about 1/3 is where the real
+    # recordings' annotations put it (training/scripts/ds_kinematic.py); the labels stay, the swings lengthen
+    support_swing_speed: float = 0.0
     # range (m) of the simulated walks' distance of the gait centre from the laser; () = the simulator's default
     # (0.45-0.70 m); e.g. (0.45, 0.9) adds walkers whose rear leg is far from the laser with few points
     user_distance: tuple[float, ...] = ()

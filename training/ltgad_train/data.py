@@ -143,7 +143,8 @@ _SIMULATED: dict[tuple, list[Segment]] = {}  # simulate() results, reused across
 def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str = "tracking") -> list[Segment]:
     """Simulated walks of `cfg.synthetic_chunk` frames each, seeds seed, seed+1, ...; stance fraction varies."""
     key = (frames, seed, occlusions, cfg.synthetic_chunk, cfg.stance_min, cfg.stance_max, cfg.centre_offset, which,
-           cfg.quantise_x, tuple(cfg.user_distance), cfg.turn_every_s, tuple(cfg.cadence))  # fmt: skip
+           cfg.quantise_x, tuple(cfg.user_distance), cfg.turn_every_s, tuple(cfg.cadence),
+           cfg.support_swing_speed)  # fmt: skip
     if key not in _SIMULATED:
         _SIMULATED[key] = _simulate(frames, seed, occlusions, cfg, which)
     return _SIMULATED[key]
@@ -166,6 +167,7 @@ def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: 
             n, seed=seed + k, occlusions=occlusions, stance_fraction=stance, centre_offset=cfg.centre_offset,
             user_distance=tuple(cfg.user_distance) if cfg.user_distance else None,
             turn_every_s=cfg.turn_every_s if cfg.turn_every_s > 0 else None, cadence_spm=cadence,
+            support_swing_speed=cfg.support_swing_speed,
         )  # fmt: skip
         name = f"sim{'-occ' if occlusions else ''}-{seed + k}"
         for seg in recording_segments(rec, which, synthetic=True, name=name):

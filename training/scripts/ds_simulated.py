@@ -26,11 +26,13 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("checkpoints", nargs="+")
     p.add_argument("--frames", type=int, default=3000)
+    p.add_argument("--support-swing-speed", type=float, default=0.0, help="the walks' (ltgad.simulate); labels stay")
     args = p.parse_args()
     walks = {}
     for s in STANCES:
         rec = ltgad.simulate(args.frames, seed=11, clean=True, max_heading_deg=0.0, cadence_spm=80.0,
-                             cadence_variation=0.0, stance_fraction=s)  # fmt: skip
+                             cadence_variation=0.0, stance_fraction=s,
+                             support_swing_speed=args.support_swing_speed)  # fmt: skip
         walks[s] = (np.asarray(rec.centers, np.float32), np.asarray(rec.gait, np.uint8))
     rows = {}
     for path in args.checkpoints:

@@ -21,6 +21,9 @@ fn turns(settings: &mut Settings) -> &mut TurnOptions {
 ///   clutter, trails or drops); the other options still apply on top.
 /// - `stance_fraction` (float): share of a cycle each leg is in stance (0.6 gives the phases
 ///   10/40/10/40 %).
+/// - `support_swing_speed` (float, in [0, 0.5]): the swing leg's speed, as a share of its peak,
+///   at which the labels change between double and single support (0: the feet's contacts;
+///   about 1/3 matches the real recordings' annotations); the labels stay, the swings lengthen.
 /// - `centre_offset` (float, m): the label is placed this far from the shin centre towards the
 ///   laser.
 /// - `noise_sigma` (float, m): range noise.
@@ -49,13 +52,13 @@ fn turns(settings: &mut Settings) -> &mut TurnOptions {
 #[pyo3(
     signature = (
         frames, seed=0, sensor=None, occlusions=false, *, clean=false, stance_fraction=None,
-        centre_offset=None, noise_sigma=None, drop_probability=None, trails=None, clutter=None,
+        support_swing_speed=None, centre_offset=None, noise_sigma=None, drop_probability=None, trails=None, clutter=None,
         asymmetry=None, cadence_spm=None, cadence_variation=None, margin=None, crop_to_box=None,
         max_heading_deg=None, user_distance=None, turn_every_s=None, turn_deg=None, turn_s=None,
         turn_first_s=None, turn_alternate=None
     ),
     text_signature = "(frames, seed=0, sensor=None, occlusions=False, *, clean=False, \
-        stance_fraction=None, centre_offset=None, noise_sigma=None, drop_probability=None, \
+        stance_fraction=None, support_swing_speed=None, centre_offset=None, noise_sigma=None, drop_probability=None, \
         trails=None, clutter=None, asymmetry=None, cadence_spm=None, cadence_variation=None, \
         margin=None, crop_to_box=None, max_heading_deg=None, user_distance=None, \
         turn_every_s=None, turn_deg=None, turn_s=None, turn_first_s=None, turn_alternate=None)"
@@ -69,6 +72,7 @@ fn simulate(
     occlusions: bool,
     clean: bool,
     stance_fraction: Option<f64>,
+    support_swing_speed: Option<f64>,
     centre_offset: Option<f64>,
     noise_sigma: Option<f64>,
     drop_probability: Option<f64>,
@@ -98,6 +102,7 @@ fn simulate(
         occlusions,
         clean,
         stance_fraction,
+        support_swing_speed,
         centre_offset,
         noise_sigma,
         drop_probability,

@@ -53,14 +53,47 @@ pub fn gait_state(phase: f64, stance_fraction: f64, asymmetry: f64) -> GaitState
 /// rolling on at a constant speed); a leg in swing returns from +1 to −1 along a half cosine. The
 /// right leg swings during LS/RW, the left during RS/LW ([`gait_state`] with the same
 /// `stance_fraction` and `asymmetry`), so double support lasts what the stance share says.
-pub fn leg_profiles(phase: f64, stance_fraction: f64, asymmetry: f64) -> [f64; 2] {
+///
+/// With `support_swing_speed` `r > 0` ([`crate::GaitOptions::support_swing_speed`]) each swing
+/// is longer than its labelled single support by the part of the half cosine slower than `r`
+/// times its peak, half of it on each side: the labels change where the swing reaches `r` of its
+/// peak speed.
+pub fn leg_profiles(
+    phase: f64,
+    stance_fraction: f64,
+    asymmetry: f64,
+    support_swing_speed: f64,
+) -> [f64; 2] {
     let half_ds = (stance_fraction - 0.5) / 2.0;
     let forward = (1.0 + asymmetry) / 2.0;
     let p = phase.rem_euclid(1.0);
-    // (toe-off, heel strike) of each leg, cycles.
-    let right = profile(p, half_ds, forward - half_ds);
-    let left = profile(p, forward + half_ds, 1.0 - half_ds);
-    [right, left]
+    // (toe-off, heel strike) of each leg's labelled swing, cycles.
+    let (right, left) = (
+        (half_ds, forward - half_ds),
+        (forward + half_ds, 1.0 - half_ds),
+    );
+    if support_swing_speed == 0.0 {
+        return [profile(p, right.0, right.1), profile(p, left.0, left.1)];
+    }
+    // A half-cosine swing of length K is slower than r x its peak for asin(r)/pi x K at each end.
+    let end = support_swing_speed.asin() / PI;
+    let widen = |(lift, land): (f64, f64)| {
+        let extra = end * (land - lift) / (1.0 - 2.0 * end);
+        wrapped_profile(p, lift - extra, land + extra)
+    };
+    [widen(right), widen(left)]
+}
+
+/// [`profile`] for a swing from `lift` to `land` that may start before 0 or end after 1 (cycles,
+/// `0 < land − lift < 1`).
+fn wrapped_profile(p: f64, lift: f64, land: f64) -> f64 {
+    let swing = land - lift;
+    let into = (p - lift).rem_euclid(1.0);
+    if into < swing {
+        (PI * into / swing).cos()
+    } else {
+        -1.0 + 2.0 * (into - swing) / (1.0 - swing)
+    }
 }
 
 /// One leg's profile at `p` for a swing from `lift` (toe-off) to `land` (heel strike), both in
@@ -79,6 +112,7 @@ fn profile(p: f64, lift: f64, land: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Subject {
     pub stance: f64,
+    pub support_swing_speed: f64,
     pub asymmetry: f64,
     pub excursion_asymmetry: f64,
     pub cadence_spm: f64,
@@ -123,6 +157,7 @@ impl Gait {
     pub fn new(o: &GaitOptions, rng: &mut impl Rng) -> Gait {
         let subject = Subject {
             stance: o.stance_fraction,
+            support_swing_speed: o.support_swing_speed,
             asymmetry: o.asymmetry.draw(rng),
             excursion_asymmetry: o.excursion_asymmetry.draw(rng),
             cadence_spm: o.cadence_spm.draw(rng),
@@ -208,7 +243,7 @@ impl Gait {
     fn body_legs(&self) -> [[f64; 2]; 2] {
         let s = &self.subject;
         let (sep, excursion) = self.separation_and_excursion();
-        let [pr, pl] = leg_profiles(self.phase, s.stance, s.asymmetry);
+        let [pr, pl] = leg_profiles(self.phase, s.stance, s.asymmetry, s.support_swing_speed);
         let right = excursion / 2.0 * (1.0 + s.excursion_asymmetry);
         let left = excursion / 2.0 * (1.0 - s.excursion_asymmetry);
         [
@@ -274,7 +309,10 @@ mod tests {
             let mut stance_speeds = Vec::new();
             for i in 0..n {
                 let (p0, p1) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
-                let (a0, a1) = (leg_profiles(p0, stance, a), leg_profiles(p1, stance, a));
+                let (a0, a1) = (
+                    leg_profiles(p0, stance, a, 0.0),
+                    leg_profiles(p1, stance, a, 0.0),
+                );
                 let dy = [a1[0] - a0[0], a1[1] - a0[1]];
                 let state = gait_state(p0, stance, a);
                 if gait_state(p1, stance, a) != state {
@@ -299,10 +337,10 @@ mod tests {
             }
             // Toe-off furthest back, heel strike furthest forward, for both legs.
             let (hd, fw) = ((stance - 0.5) / 2.0, (1.0 + a) / 2.0);
-            assert!((leg_profiles(hd, stance, a)[0] - 1.0).abs() < 1e-12);
-            assert!((leg_profiles(fw - hd, stance, a)[0] + 1.0).abs() < 1e-12);
-            assert!((leg_profiles(fw + hd, stance, a)[1] - 1.0).abs() < 1e-12);
-            assert!((leg_profiles(1.0 - hd, stance, a)[1] + 1.0).abs() < 1e-12);
+            assert!((leg_profiles(hd, stance, a, 0.0)[0] - 1.0).abs() < 1e-12);
+            assert!((leg_profiles(fw - hd, stance, a, 0.0)[0] + 1.0).abs() < 1e-12);
+            assert!((leg_profiles(fw + hd, stance, a, 0.0)[1] - 1.0).abs() < 1e-12);
+            assert!((leg_profiles(1.0 - hd, stance, a, 0.0)[1] + 1.0).abs() < 1e-12);
         }
     }
 
@@ -314,7 +352,10 @@ mod tests {
             let mut both = 0;
             for i in 0..n {
                 let (p0, p1) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
-                let (a0, a1) = (leg_profiles(p0, stance, 0.0), leg_profiles(p1, stance, 0.0));
+                let (a0, a1) = (
+                    leg_profiles(p0, stance, 0.0, 0.0),
+                    leg_profiles(p1, stance, 0.0, 0.0),
+                );
                 if a1[0] > a0[0] && a1[1] > a0[1] {
                     both += 1;
                 }
@@ -324,6 +365,50 @@ mod tests {
                 (ds - (2.0 * stance - 1.0)).abs() < 1e-3,
                 "stance {stance}: {ds}"
             );
+        }
+    }
+
+    #[test]
+    fn a_support_swing_speed_puts_the_slow_ends_of_each_swing_in_the_labelled_double_support() {
+        let r = 1.0 / 3.0;
+        let n = 100_000;
+        for (stance, a) in [
+            (0.575, 0.0),
+            (0.6, 0.05),
+            (0.65, 0.0),
+            (0.7, -0.05),
+            (0.725, 0.0),
+        ] {
+            let speeds: Vec<[f64; 2]> = (0..n)
+                .map(|i| {
+                    let (p0, p1) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+                    let (a0, a1) = (
+                        leg_profiles(p0, stance, a, r),
+                        leg_profiles(p1, stance, a, r),
+                    );
+                    [a1[0] - a0[0], a1[1] - a0[1]]
+                })
+                .collect();
+            let peak = [0, 1].map(|leg| speeds.iter().map(|s| -s[leg]).fold(0.0, f64::max));
+            let mut agree = 0;
+            let mut slow = 0;
+            for (i, s) in speeds.iter().enumerate() {
+                // Support: no leg moving forward faster than r of its swing's peak speed.
+                let support = (0..2).all(|leg| -s[leg] < r * peak[leg]);
+                let state = gait_state(i as f64 / n as f64, stance, a);
+                agree += usize::from(support == matches!(state, GaitState::Lds | GaitState::Rds));
+                slow += usize::from(support && (s[0] < 0.0 || s[1] < 0.0));
+            }
+            // The labels are the ones of r = 0, and the motion agrees with them frame by frame.
+            assert!(agree as f64 / n as f64 > 0.9995, "stance {stance}: {agree}");
+            // Some of each double support holds a swing's slow end (a leg moving forward).
+            let ds = 2.0 * stance - 1.0;
+            assert!(slow as f64 / n as f64 > 0.2 * ds, "stance {stance}: {slow}");
+            // The points differ from those of r = 0: the swing is longer and slower.
+            let plain = leg_profiles(0.5 * (stance - 0.5) / 2.0, stance, a, 0.0);
+            let wide = leg_profiles(0.5 * (stance - 0.5) / 2.0, stance, a, r);
+            let moved = (plain[0] - wide[0]).abs().max((plain[1] - wide[1]).abs());
+            assert!(moved > 0.05, "{plain:?} {wide:?}");
         }
     }
 

@@ -15,6 +15,15 @@ pub struct GaitOptions {
     /// Share of a cycle each leg spends in stance. Default 0.6 (the thesis's 60/40), giving
     /// 10 % LDS, 40 % LS/RW, 10 % RDS, 40 % RS/LW; each double support lasts `stance − 0.5`.
     pub stance_fraction: f64,
+    /// The swing leg's speed, as a share of its peak speed, at which the labels change between
+    /// double and single support. Default 0: the labels follow the feet's contacts and each swing
+    /// lies wholly inside its single support. With `r > 0` every swing starts before the labelled
+    /// double support ends and finishes after the next begins, by the part of a half-cosine swing
+    /// slower than `r` times its peak, so a double support also holds the slow ends of a swing;
+    /// the labels (and so `stance_fraction`'s phase shares) stay where they were. The real
+    /// recordings' annotations match about 1/3 (`training/scripts/ds_kinematic.py`). At most 0.5,
+    /// so that the longest swing (asymmetry 0.3) still leaves the leg a stance.
+    pub support_swing_speed: f64,
     /// Swing-time asymmetry `a`: the right leg's forward half-cycle lasts `(1 + a)/2` of the cycle,
     /// the left's `(1 − a)/2`. Default [−0.05, 0.05]; 0 is a symmetric gait.
     pub asymmetry: Span,
@@ -47,6 +56,7 @@ impl Default for GaitOptions {
     fn default() -> Self {
         GaitOptions {
             stance_fraction: 0.6,
+            support_swing_speed: 0.0,
             asymmetry: Span::new(-0.05, 0.05),
             excursion_asymmetry: Span::new(-0.1, 0.1),
             cadence_spm: Span::new(70.0, 110.0),
@@ -298,6 +308,7 @@ impl Options {
     pub fn validate(&self) -> Result<(), WalkerError> {
         let g = &self.gait;
         check_in("gait.stance_fraction", g.stance_fraction, 0.5, 0.9)?;
+        check_in("gait.support_swing_speed", g.support_swing_speed, 0.0, 0.5)?;
         g.asymmetry.check("gait.asymmetry", -0.3, 0.3)?;
         let widest = g.asymmetry.lo.abs().max(g.asymmetry.hi.abs());
         if (1.0 - widest) / 2.0 - (g.stance_fraction - 0.5) < 0.02 {

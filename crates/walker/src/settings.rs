@@ -22,6 +22,8 @@ pub struct Settings {
     pub occlusions: bool,
     /// [`crate::GaitOptions::stance_fraction`].
     pub stance_fraction: Option<f64>,
+    /// [`crate::GaitOptions::support_swing_speed`].
+    pub support_swing_speed: Option<f64>,
     /// [`Options::centre_offset`], metres.
     pub centre_offset: Option<f64>,
     /// A fixed mean cadence, steps/min ([`crate::GaitOptions::cadence_spm`]).
@@ -66,6 +68,7 @@ impl Settings {
         set(&mut o.frames, self.frames);
         set(&mut o.model, self.model);
         set(&mut o.gait.stance_fraction, self.stance_fraction);
+        set(&mut o.gait.support_swing_speed, self.support_swing_speed);
         set(&mut o.centre_offset, self.centre_offset);
         set(&mut o.gait.cadence_spm, self.cadence_spm.map(Span::fixed));
         set(&mut o.gait.cadence_variation, self.cadence_variation);
@@ -127,6 +130,7 @@ mod tests {
             clean: true,
             occlusions: true,
             stance_fraction: Some(0.7),
+            support_swing_speed: Some(0.3),
             centre_offset: Some(0.04),
             cadence_spm: Some(90.0),
             cadence_variation: Some(0.0),
@@ -146,6 +150,7 @@ mod tests {
         assert!(o.heading.occlusions);
         assert_eq!(o.body, Options::clean().body, "clean shins");
         assert_eq!(o.gait.stance_fraction, 0.7);
+        assert_eq!(o.gait.support_swing_speed, 0.3);
         assert_eq!(o.centre_offset, 0.04);
         assert_eq!(o.gait.cadence_spm, Span::fixed(90.0));
         assert_eq!(o.gait.cadence_variation, 0.0);

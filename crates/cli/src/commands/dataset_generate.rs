@@ -33,6 +33,11 @@ pub struct Args {
     /// simulator's.
     #[arg(long)]
     pub stance: Option<f64>,
+    /// The swing leg's speed, as a share of its peak, at which the labels change between double
+    /// and single support, in [0, 0.5]: 0 (the simulator's default) labels the feet's contacts;
+    /// about 1/3 matches the real recordings' annotations. The labels stay; the swings lengthen.
+    #[arg(long)]
+    pub support_swing_speed: Option<f64>,
     /// Distance (m) from the true shin centre towards the laser at which labels are placed. The
     /// simulator's default matches where the real LTGAD annotations sit relative to the laser
     /// points; the thesis used 0.06 (with 8-10 cm radii).
@@ -117,6 +122,7 @@ impl Args {
             clean: self.clean,
             occlusions: self.occlusions,
             stance_fraction: self.stance,
+            support_swing_speed: self.support_swing_speed,
             centre_offset: self.centre_offset,
             cadence_spm: self.cadence,
             cadence_variation: self.cadence_variation,
