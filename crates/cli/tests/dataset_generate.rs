@@ -158,6 +158,29 @@ fn options_change_the_output_and_bad_values_are_refused() {
 }
 
 #[test]
+fn support_swing_speed_moves_the_legs_and_keeps_the_labels() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, more) in [(&a, vec![]), (&b, vec!["--support-swing-speed", "0.33"])] {
+        let mut args = vec![
+            "--frames", "400", "--clean", "--seed", "3", "--stance", "0.65",
+        ];
+        args.extend(more);
+        common::ok(&generate(dir, &args));
+    }
+    assert_eq!(rows(&a, "gait_states.csv"), rows(&b, "gait_states.csv"));
+    assert_ne!(rows(&a, "centers.csv"), rows(&b, "centers.csv"));
+    assert_ne!(rows(&a, "laserpoints.csv"), rows(&b, "laserpoints.csv"));
+    let out = generate(&a, &["--support-swing-speed", "0.6"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("gait.support_swing_speed") && err.contains("0.6"),
+        "{err}"
+    );
+}
+
+#[test]
 fn turn_flags_make_the_walker_turn_as_the_simulator_would() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("turns");
