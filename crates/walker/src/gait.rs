@@ -72,39 +72,25 @@ pub fn leg_profiles(
         (half_ds, forward - half_ds),
         (forward + half_ds, 1.0 - half_ds),
     );
-    if support_swing_speed == 0.0 {
-        return [profile(p, right.0, right.1), profile(p, left.0, left.1)];
-    }
     // A half-cosine swing of length K is slower than r x its peak for asin(r)/pi x K at each end.
     let end = support_swing_speed.asin() / PI;
     let widen = |(lift, land): (f64, f64)| {
         let extra = end * (land - lift) / (1.0 - 2.0 * end);
-        wrapped_profile(p, lift - extra, land + extra)
+        profile(p, lift - extra, land + extra)
     };
     [widen(right), widen(left)]
 }
 
-/// [`profile`] for a swing from `lift` to `land` that may start before 0 or end after 1 (cycles,
-/// `0 < land − lift < 1`).
-fn wrapped_profile(p: f64, lift: f64, land: f64) -> f64 {
+/// One leg's profile at `p` for a swing from `lift` (toe-off) to `land` (heel strike), cycles,
+/// `0 < land − lift < 1`; the swing may start before 0 or end after 1. Stance covers the rest
+/// of the cycle.
+fn profile(p: f64, lift: f64, land: f64) -> f64 {
     let swing = land - lift;
     let into = (p - lift).rem_euclid(1.0);
     if into < swing {
         (PI * into / swing).cos()
     } else {
         -1.0 + 2.0 * (into - swing) / (1.0 - swing)
-    }
-}
-
-/// One leg's profile at `p` for a swing from `lift` (toe-off) to `land` (heel strike), both in
-/// `[0, 1]` with `lift < land`; stance covers the rest of the cycle.
-fn profile(p: f64, lift: f64, land: f64) -> f64 {
-    if (lift..land).contains(&p) {
-        (PI * (p - lift) / (land - lift)).cos()
-    } else {
-        let stance = 1.0 - (land - lift);
-        let into = (p - land).rem_euclid(1.0);
-        -1.0 + 2.0 * into / stance
     }
 }
 
