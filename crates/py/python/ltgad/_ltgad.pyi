@@ -172,6 +172,7 @@ def simulate(
     *,
     clean: bool = False,
     stance_fraction: float | None = None,
+    support_swing_speed: float | None = None,
     centre_offset: float | None = None,
     noise_sigma: float | None = None,
     drop_probability: float | None = None,
