@@ -59,7 +59,10 @@ class CNN(nn.Module):
             # the same seven convs, "same"-padded, with a third max-pool: feature (i, j) is centred on grid
             # cell (i, j) (stride 16 px, receptive field 81 px), so one per-cell head fits every cell
             if cfg.conv1_kernel not in (3, 5, 7) or cfg.convs28 < 1:
-                raise ValueError(f"cnn.conv1_kernel must be 3, 5 or 7 and cnn.convs28 at least 1, got {cfg}")
+                raise ValueError(
+                    "cnn.conv1_kernel must be 3, 5 or 7 and cnn.convs28 at least 1, "
+                    f"got {cfg.conv1_kernel} and {cfg.convs28}"
+                )
             k1 = cfg.conv1_kernel
             self.features = nn.Sequential(
                 *_conv_block(1, f, k1, stride=2, padding=k1 // 2),  # (N, f, 56, 56)

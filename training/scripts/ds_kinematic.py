@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 from ltgad_train.config import resolve_data
-from ltgad_train.data import DOUBLE_SUPPORT_CLASSES
+from ltgad_train.data import DOUBLE_SUPPORT_CLASSES, gait_classes
 from ltgad_train.evaluate import load_recordings
 
 RATIOS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5)
@@ -32,8 +32,13 @@ def speeds_and_labels(segments: list) -> tuple[np.ndarray, np.ndarray]:
         v[2:-2] = (y[4:] - y[:-4]) / (4 * seg.period_ms / 1000)
         good = (seg.gait > 0) & seg.labelled & np.isfinite(v).all(1)
         speeds.append(v[good])
-        labels.append(np.isin(seg.gait[good].astype(int) - 1, DOUBLE_SUPPORT_CLASSES))
+        labels.append(np.isin(gait_classes(seg.gait[good]), DOUBLE_SUPPORT_CLASSES))
     return np.concatenate(speeds), np.concatenate(labels)
+
+
+def kinematic_support(v: np.ndarray, r: float, swing: float) -> np.ndarray:
+    """(frames,) no shin moving towards the laser faster than `r` x `swing` (m/s); `v` (frames, 2) speeds."""
+    return (v > -r * swing).all(1)
 
 
 def main() -> None:
@@ -45,10 +50,10 @@ def main() -> None:
         swing = float(np.percentile(-v, 95))
         cells = []
         for r in RATIOS:
-            kin = (v > -r * swing).all(1)
+            kin = kinematic_support(v, r, swing)
             cells.append(f"r {r:.1f}: {kin.mean() * 100:4.1f} % (agree {(kin == ds).mean() * 100:4.1f})")
         grid = np.linspace(0, 1, 201)
-        match = grid[np.argmin([abs((v > -r * swing).all(1).mean() - ds.mean()) for r in grid])]
+        match = grid[np.argmin([abs(kinematic_support(v, r, swing).mean() - ds.mean()) for r in grid])]
         print(f"{name}: swing {swing:.2f} m/s, annotated DS {ds.mean() * 100:4.1f} % | " + " | ".join(cells))
         print(f"    equal shares at r = {match:.2f}")
 

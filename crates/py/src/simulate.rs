@@ -52,16 +52,17 @@ fn turns(settings: &mut Settings) -> &mut TurnOptions {
 #[pyo3(
     signature = (
         frames, seed=0, sensor=None, occlusions=false, *, clean=false, stance_fraction=None,
-        support_swing_speed=None, centre_offset=None, noise_sigma=None, drop_probability=None, trails=None, clutter=None,
-        asymmetry=None, cadence_spm=None, cadence_variation=None, margin=None, crop_to_box=None,
-        max_heading_deg=None, user_distance=None, turn_every_s=None, turn_deg=None, turn_s=None,
-        turn_first_s=None, turn_alternate=None
+        support_swing_speed=None, centre_offset=None, noise_sigma=None, drop_probability=None,
+        trails=None, clutter=None, asymmetry=None, cadence_spm=None, cadence_variation=None,
+        margin=None, crop_to_box=None, max_heading_deg=None, user_distance=None, turn_every_s=None,
+        turn_deg=None, turn_s=None, turn_first_s=None, turn_alternate=None
     ),
     text_signature = "(frames, seed=0, sensor=None, occlusions=False, *, clean=False, \
-        stance_fraction=None, support_swing_speed=None, centre_offset=None, noise_sigma=None, drop_probability=None, \
-        trails=None, clutter=None, asymmetry=None, cadence_spm=None, cadence_variation=None, \
-        margin=None, crop_to_box=None, max_heading_deg=None, user_distance=None, \
-        turn_every_s=None, turn_deg=None, turn_s=None, turn_first_s=None, turn_alternate=None)"
+        stance_fraction=None, support_swing_speed=None, centre_offset=None, noise_sigma=None, \
+        drop_probability=None, trails=None, clutter=None, asymmetry=None, cadence_spm=None, \
+        cadence_variation=None, margin=None, crop_to_box=None, max_heading_deg=None, \
+        user_distance=None, turn_every_s=None, turn_deg=None, turn_s=None, turn_first_s=None, \
+        turn_alternate=None)"
 )]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
