@@ -233,7 +233,7 @@ def test_a_smaller_first_conv_and_fewer_28_px_convs_keep_the_grid_aligned_and_co
     shipped = _conv_multiply_adds(CNN(CNNConfig()))
     assert 10e6 < shipped < 11e6, shipped
     small = CNN(CNNConfig(conv1_kernel=5, convs28=1, mirror_average=True)).eval()
-    # conv 1: 2.46 -> 1.25 M, two 1.8 M convs fewer; both orientations: 2 x 5.75 M, within the 16.7 M budget
+    # conv 1: 2.46 -> 1.25 M, two 1.8 M convs fewer; both orientations: 2 x 5.77 M, within the 16.7 M budget
     assert 11.0e6 < _conv_multiply_adds(small) < 12.0e6, _conv_multiply_adds(small)
     assert small(torch.zeros(2, 1, 112, 112)).shape == (2, 294)
     # a leg's points at the centre of grid cell (row 2, col 5) reach that cell's feature most (16 px per cell)
