@@ -77,6 +77,9 @@ class GaitConfig:
     # leg velocities (relative inputs only; 0 = off): each leg's displacement over the last velocity_lag graph
     # steps (4 = 100 ms at 25 ms), in m/s, as four more inputs; zero until a segment has that many steps
     velocity_lag: int = 4
+    # graph steps by which the phase output lags its input (0 = off): the phase of step t is read at step
+    # t + delay, with that many steps of the walk after it in view (the live phases come that much later)
+    delay: int = 0
 
 
 @dataclass

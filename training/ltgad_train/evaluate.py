@@ -80,9 +80,12 @@ class TorchRunner:
 
     @torch.no_grad()
     def _gait(self, centers: np.ndarray) -> np.ndarray:
-        x = torch.from_numpy(np.asarray(centers, np.float32)).unsqueeze(0)  # (1, T, 4)
-        logits, _ = self.bundle.gait(x)
-        return logits.squeeze(0).numpy()
+        c = np.asarray(centers, np.float32)
+        d = self.bundle.gait.delay if len(c) else 0
+        if d:  # the last centre held for `delay` more steps, so every step's phase is read
+            c = np.concatenate([c, np.repeat(c[-1:], d, 0)])
+        logits, _ = self.bundle.gait(torch.from_numpy(c).unsqueeze(0))  # (1, T + d, 4)
+        return logits.squeeze(0).numpy()[d:]
 
     def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
         """Gait logits (T, 4) of centres `period_ms` apart (None: the graph's own period), as the runtime runs it."""

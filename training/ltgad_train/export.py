@@ -166,6 +166,11 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     """Write tracker.onnx, gait.onnx and model-spec.json into `out`; returns the spec."""
     if bundle.gait.rnn.bidirectional:
         raise ValueError("a bidirectional gait model cannot stream frame by frame; export a unidirectional one")
+    if bundle.gait.delay:
+        raise ValueError(
+            f"gait.delay = {bundle.gait.delay}: the runtime reads a gait graph's output as the phase of the step"
+            " it was given, so a delayed graph's phases would come that many steps early; export one with gait.delay=0"
+        )
     out.mkdir(parents=True, exist_ok=True)
     b = copy.deepcopy(bundle).eval()
     b.cnn.fold_batchnorm()

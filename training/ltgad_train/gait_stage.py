@@ -175,6 +175,16 @@ def _gait_window(seg: D.Segment, length: int, rng: np.random.Generator, cfg: Run
     return c, y
 
 
+def delayed(labels: np.ndarray, delay: int) -> np.ndarray:
+    """(B, T) window classes as the targets of a graph whose output lags by `delay` steps: step t's target is
+    step t - delay's class; the first `delay` steps have none (-1)."""
+    if not delay:
+        return labels
+    out = np.full_like(labels, -1)
+    out[:, delay:] = labels[:, :-delay]
+    return out
+
+
 def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bool) -> dict:
     """Train the gait model on windows of annotated, tracked and synthetic centre sequences."""
     seqs = _gait_sequences(bundle, cfg, data)
@@ -202,7 +212,7 @@ def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bo
             xs.append(x)
             ys.append(y)
         logits, _ = bundle.gait(torch.from_numpy(np.stack(xs)))
-        labels = torch.from_numpy(np.stack(ys))
+        labels = torch.from_numpy(delayed(np.stack(ys), bundle.gait.delay))
         loss = gait_loss(logits, labels, weights)
         parts = {}
         if cfg.gait_ds_loss > 0:

@@ -255,6 +255,9 @@ class GaitNet(nn.Module):
             raise ValueError("gait.velocity_lag must be 0, or >= 1 with relative, unidirectional inputs")
         self.walk_window = cfg.walk_window
         self.velocity_lag = cfg.velocity_lag
+        if cfg.delay < 0 or (cfg.delay and cfg.bidirectional):
+            raise ValueError(f"gait.delay must be 0, or >= 1 with a unidirectional network, got {cfg.delay}")
+        self.delay = cfg.delay
         # earlier steps the streaming state keeps (the `past` state tensor; 0 = none)
         self.past = max(self.walk_window - 1, self.velocity_lag)
         n_in = 2 if self.relative else 4

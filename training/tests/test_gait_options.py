@@ -1,4 +1,5 @@
-"""Gait-stage options: windows whose double supports are shorter or longer (`gait_ds_warp`), class weights."""
+"""Gait-stage options: windows whose double supports are shorter or longer (`gait_ds_warp`), class weights, a
+gait graph whose phases lag its input (`gait.delay`)."""
 
 from __future__ import annotations
 
@@ -6,10 +7,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
-from ltgad_train.gait_stage import _gait_window, ds_warp_positions, stage_gait
+from ltgad_train.config import to_dict
+from ltgad_train.evaluate import TorchRunner
+from ltgad_train.export import export
+from ltgad_train.gait_stage import _gait_window, delayed, ds_warp_positions, stage_gait
+from ltgad_train.model import Bundle
 from ltgad_train.train import Data
 
 
@@ -72,3 +78,29 @@ def test_gait_stage_weighs_classes_only_when_asked(segments: list[D.Segment], tm
         assert w[list(D.DOUBLE_SUPPORT_CLASSES)].min() > w[[1, 3]].max()
     else:
         np.testing.assert_array_equal(w, np.ones(4))
+
+
+def test_a_delayed_gait_graph_learns_each_step_late_and_is_read_back_in_place(tmp_path: Path) -> None:
+    labels = np.array([[0, 1, 2, 3, 0, 1], [3, -1, 2, 2, 1, 0]])
+    np.testing.assert_array_equal(delayed(labels, 2), [[-1, -1, 0, 1, 2, 3], [-1, -1, 3, -1, 2, 2]])
+    np.testing.assert_array_equal(delayed(labels, 0), labels)
+    cfg = tiny_config()
+    cfg.gait.delay = 3
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+    runner = TorchRunner(bundle)
+    centers = np.random.default_rng(0).uniform(-0.3, 0.9, (12, 4)).astype(np.float32)
+    logits = runner.gait(centers)
+    assert logits.shape == (12, 4)
+    with torch.no_grad():  # frame t is the graph's output at step t + 3; the last centre is held for the tail
+        held = np.concatenate([centers, np.repeat(centers[-1:], 3, 0)])
+        raw = bundle.gait(torch.from_numpy(held).unsqueeze(0))[0].squeeze(0).numpy()
+    np.testing.assert_allclose(logits, raw[3:], atol=1e-6)
+    for moved, changes in ((7, True), (8, False)):  # frame 4 sees frames up to 7, not 8
+        later = centers.copy()
+        later[moved] += 0.2
+        assert (np.abs(runner.gait(later)[4] - logits[4]).max() > 1e-5) == changes, moved
+    with pytest.raises(ValueError, match=r"gait\.delay = 3"):  # the runtime would read its phases 3 steps early
+        export(bundle, to_dict(cfg), tmp_path)
+    cfg.gait.delay = -1
+    with pytest.raises(ValueError, match=r"gait\.delay must"):
+        Bundle(cfg.cnn, cfg.tracker, cfg.gait)
