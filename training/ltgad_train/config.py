@@ -78,7 +78,8 @@ class GaitConfig:
     # steps (4 = 100 ms at 25 ms), in m/s, as four more inputs; zero until a segment has that many steps
     velocity_lag: int = 4
     # graph steps by which the phase output lags its input (0 = off): the phase of step t is read at step
-    # t + delay, with that many steps of the walk after it in view (the live phases come that much later)
+    # t + delay, with that many steps of the walk after it in view (`gait.delay_steps` in model-spec.json: batch
+    # tracking reads such a graph in place, the live pipeline refuses it)
     delay: int = 0
 
 

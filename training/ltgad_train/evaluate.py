@@ -49,6 +49,17 @@ def raster_chunks(points: np.ndarray, chunk: int = CHUNK):
 GAIT_PERIOD_MS = ltgad.ASSUMED_PERIOD_MS
 
 
+def read_in_place(run, steps: np.ndarray, delay: int) -> np.ndarray:
+    """`run` (the gait graph over a sequence of steps) for a graph whose output lags its input by `delay` steps
+    (`gait.delay`, the spec's `gait.delay_steps`): the last step held `delay` more times, so that the tail is
+    read too, and step t's logits read from the graph's output at step t + delay (the runtime's
+    `Models::gait_logits`)."""
+    c = np.asarray(steps, np.float32)
+    if not delay or not len(c):
+        return run(c)
+    return run(np.concatenate([c, np.repeat(c[-1:], delay, 0)]))[delay:]
+
+
 def on_graph_clock(run, centers: np.ndarray, period_ms: float | None, graph_period_ms: float) -> np.ndarray:
     """`run` (the gait graph over a sequence of steps) at the graph's own period, given centres `period_ms` apart
     (None: that period): the runtime's steps (`ltgad.gait_steps`), each frame the output of its last step."""
@@ -80,12 +91,11 @@ class TorchRunner:
 
     @torch.no_grad()
     def _gait(self, centers: np.ndarray) -> np.ndarray:
-        c = np.asarray(centers, np.float32)
-        d = self.bundle.gait.delay if len(c) else 0
-        if d:  # the last centre held for `delay` more steps, so every step's phase is read
-            c = np.concatenate([c, np.repeat(c[-1:], d, 0)])
-        logits, _ = self.bundle.gait(torch.from_numpy(c).unsqueeze(0))  # (1, T + d, 4)
-        return logits.squeeze(0).numpy()[d:]
+        def run(c: np.ndarray) -> np.ndarray:
+            logits, _ = self.bundle.gait(torch.from_numpy(c).unsqueeze(0))  # (1, T, 4)
+            return logits.squeeze(0).numpy()
+
+        return read_in_place(run, centers, self.bundle.gait.delay)
 
     def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
         """Gait logits (T, 4) of centres `period_ms` apart (None: the graph's own period), as the runtime runs it."""
@@ -151,8 +161,10 @@ class OnnxRunner:
         return self._stream("tracker", list(raster_chunks(points)))
 
     def _gait(self, centers: np.ndarray) -> np.ndarray:
-        c = np.asarray(centers, np.float32)
-        return self._stream("gait", [c[i : i + CHUNK] for i in range(0, len(c), CHUNK)])
+        def run(c: np.ndarray) -> np.ndarray:
+            return self._stream("gait", [c[i : i + CHUNK] for i in range(0, len(c), CHUNK)])
+
+        return read_in_place(run, centers, int(self.spec["gait"].get("delay_steps", 0)))
 
     def gait(self, centers: np.ndarray, period_ms: float | None = None) -> np.ndarray:
         """Gait logits (T, 4) of centres `period_ms` apart (None: the graph's own period), as the runtime runs it."""

@@ -166,11 +166,6 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     """Write tracker.onnx, gait.onnx and model-spec.json into `out`; returns the spec."""
     if bundle.gait.rnn.bidirectional:
         raise ValueError("a bidirectional gait model cannot stream frame by frame; export a unidirectional one")
-    if bundle.gait.delay:
-        raise ValueError(
-            f"gait.delay = {bundle.gait.delay}: the runtime reads a gait graph's output as the phase of the step"
-            " it was given, so a delayed graph's phases would come that many steps early; export one with gait.delay=0"
-        )
     out.mkdir(parents=True, exist_ok=True)
     b = copy.deepcopy(bundle).eval()
     b.cnn.fold_batchnorm()
@@ -189,6 +184,9 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     # the period of the real recordings the gait stage learns from (the LTGAD database's 40 Hz); the runtime
     # steps the graph once per period whatever the sensor's scan period
     gait_spec["frame_period_ms"] = GAIT_PERIOD_MS
+    # graph steps by which the output lags the input: step t's phase is the output at step t + delay_steps (batch
+    # tracking reads it in place; the live pipeline refuses a delayed graph)
+    gait_spec["delay_steps"] = b.gait.delay
     gait_spec["input"]["values"] = "decoded leg centres in metres (x_right, y_right, x_left, y_left), walker frame"
     gait_spec["output"]["values"] = "unnormalised scores of the gait classes (softmax for probabilities)"
     gait_spec["input"]["features"] = (

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import ltgad
 import numpy as np
 import pytest
 import torch
@@ -12,7 +13,7 @@ from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
 from ltgad_train.config import to_dict
-from ltgad_train.evaluate import TorchRunner
+from ltgad_train.evaluate import OnnxRunner, TorchRunner
 from ltgad_train.export import export
 from ltgad_train.gait_stage import _gait_window, delayed, ds_warp_positions, stage_gait
 from ltgad_train.model import Bundle
@@ -99,8 +100,11 @@ def test_a_delayed_gait_graph_learns_each_step_late_and_is_read_back_in_place(tm
         later = centers.copy()
         later[moved] += 0.2
         assert (np.abs(runner.gait(later)[4] - logits[4]).max() > 1e-5) == changes, moved
-    with pytest.raises(ValueError, match=r"gait\.delay = 3"):  # the runtime would read its phases 3 steps early
-        export(bundle, to_dict(cfg), tmp_path)
+    spec = export(bundle, to_dict(cfg), tmp_path)  # the runtime reads it in place too
+    assert spec["gait"]["delay_steps"] == 3
+    np.testing.assert_allclose(OnnxRunner(tmp_path).gait(centers), logits, atol=1e-4)
+    with pytest.raises(ltgad.LtgadError, match=r"gait\.delay_steps.*live"):  # the live pipeline refuses it
+        ltgad.Tracker(tmp_path)
     cfg.gait.delay = -1
     with pytest.raises(ValueError, match=r"gait\.delay must"):
         Bundle(cfg.cnn, cfg.tracker, cfg.gait)

@@ -79,13 +79,23 @@ impl Models {
     /// `k · period_ms` rounded to the millisecond (the resolution of a sensor's time stamps), from
     /// zero state: the graph runs at its own period on centres interpolated between the frames
     /// ([`crate::GaitClock`], [`schedule`]), and each frame gets the logits of the last step due by its time (what the
-    /// live pipeline gives the same frames).
+    /// live pipeline gives the same frames). A delayed graph (`gait.delay_steps` = d) is read in
+    /// place: step `t`'s logits are its output at step `t + d`, the last centre held for `d` more
+    /// steps so that the sequence's tail is read too.
     pub fn gait_logits(
         &mut self,
         centres: &[[f32; 4]],
         period_ms: f64,
     ) -> Result<Vec<[f32; 4]>, Error> {
-        let (steps, last) = schedule(centres, period_ms, self.spec.gait_period_ms);
+        let (mut steps, last) = schedule(centres, period_ms, self.spec.gait_period_ms);
+        let delay = if steps.is_empty() {
+            0
+        } else {
+            self.spec.gait_delay_steps
+        };
+        if let Some(&held) = steps.last() {
+            steps.extend(std::iter::repeat_n(held, delay));
+        }
         let mut state = self.gait.zero_state();
         let mut logits: Vec<[f32; 4]> = Vec::with_capacity(steps.len());
         for chunk in steps.chunks(CHUNK) {
@@ -93,7 +103,7 @@ impl Models {
             let out = self.gait.run_frames(&flat, &mut state)?;
             logits.extend(out.chunks_exact(4).map(|l| [l[0], l[1], l[2], l[3]]));
         }
-        Ok(last.into_iter().map(|i| logits[i]).collect())
+        Ok(last.into_iter().map(|i| logits[i + delay]).collect())
     }
 }
 

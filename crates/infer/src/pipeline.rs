@@ -65,8 +65,22 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
-    /// A pipeline at the start of segment 0 with zero state.
+    /// A pipeline at the start of segment 0 with zero state. Models whose gait graph is delayed
+    /// (`gait.delay_steps` > 0) are refused: a scan's phase would come that many steps after the
+    /// scan, and the live frame carries the phase of its own scan (batch tracking,
+    /// [`Models::gait_logits`], reads such graphs in place).
     pub fn new(models: Models, config: PipelineConfig) -> Result<Pipeline, Error> {
+        if models.spec.gait_delay_steps > 0 {
+            return Err(Error::SpecMismatch {
+                path: models.spec.path.clone(),
+                field: "gait.delay_steps".into(),
+                expected:
+                    "0 for live use (the live pipeline gives each scan the phase of that scan; \
+                           batch tracking reads delayed gait graphs)"
+                        .into(),
+                found: models.spec.gait_delay_steps.to_string(),
+            });
+        }
         let grid = LabelGrid {
             bbox: models.raster.bbox,
             ..LabelGrid::default()

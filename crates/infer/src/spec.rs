@@ -73,6 +73,9 @@ pub struct ModelSpec {
     /// [`DEFAULT_GAIT_PERIOD_MS`] when the spec does not say): the runtime feeds it one step per
     /// period whatever the sensor's (see [`crate::gait_clock`]).
     pub gait_period_ms: f64,
+    /// Graph steps by which the gait graph's output lags its input (`gait.delay_steps`; 0 when the
+    /// spec does not say): the phase of step `t` is the graph's output at step `t + delay`.
+    pub gait_delay_steps: usize,
     /// The whole document, for recording alongside the output.
     pub document: Value,
 }
@@ -275,11 +278,13 @@ impl ModelSpec {
             check_sha(&r, dir, key, g)?;
         }
         let gait_period_ms = gait_period(&r, &document)?;
+        let gait_delay_steps = gait_delay(&r, &document)?;
         Ok(ModelSpec {
             path,
             tracker,
             gait,
             gait_period_ms,
+            gait_delay_steps,
             document,
         })
     }
@@ -300,6 +305,26 @@ fn gait_period(r: &Reader, doc: &Value) -> Result<f64, Error> {
                     GAIT_PERIOD_RANGE_MS.start(),
                     GAIT_PERIOD_RANGE_MS.end()
                 ),
+                v,
+            )),
+        },
+    }
+}
+
+/// The longest gait delay a spec may ask for, in graph steps (2 s at 25 ms).
+pub const MAX_GAIT_DELAY_STEPS: usize = 80;
+
+/// `gait.delay_steps`: absent means 0; present, an integer of steps up to
+/// [`MAX_GAIT_DELAY_STEPS`].
+fn gait_delay(r: &Reader, doc: &Value) -> Result<usize, Error> {
+    const FIELD: &str = "gait.delay_steps";
+    match doc.get("gait").and_then(|g| g.get("delay_steps")) {
+        None | Some(Value::Null) => Ok(0),
+        Some(v) => match v.as_u64() {
+            Some(n) if n as usize <= MAX_GAIT_DELAY_STEPS => Ok(n as usize),
+            _ => Err(r.mismatch(
+                FIELD,
+                format!("a whole number of graph steps from 0 to {MAX_GAIT_DELAY_STEPS}"),
                 v,
             )),
         },

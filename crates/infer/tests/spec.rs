@@ -65,6 +65,18 @@ fn spec_mismatches_name_the_field() {
             "gait.frame_period_ms",
             Box::new(|v| v["gait"]["frame_period_ms"] = "25 ms".into()),
         ),
+        (
+            "gait.delay_steps",
+            Box::new(|v| v["gait"]["delay_steps"] = 81.into()),
+        ),
+        (
+            "gait.delay_steps",
+            Box::new(|v| v["gait"]["delay_steps"] = (-1).into()),
+        ),
+        (
+            "gait.delay_steps",
+            Box::new(|v| v["gait"]["delay_steps"] = 2.5.into()),
+        ),
     ];
     for (field, change) in cases {
         let dir = models_copy("field");
@@ -90,6 +102,43 @@ fn the_gait_period_is_read_from_the_spec_and_25_ms_when_absent() {
     });
     let models = Models::load(&dir, &RuntimeOptions::default()).unwrap();
     assert_eq!(models.spec.gait_period_ms, 25.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_delayed_gait_graph_is_read_in_place_in_batch_and_refused_live() {
+    let dir = models_copy("delay");
+    let centres: Vec<[f32; 4]> = (0..40)
+        .map(|k| {
+            let t = k as f32 * 0.025;
+            [
+                -0.1,
+                0.5 + 0.2 * (6.0 * t).sin(),
+                0.1,
+                0.5 - 0.2 * (6.0 * t).sin(),
+            ]
+        })
+        .collect();
+    let mut plain = Models::load(&dir, &RuntimeOptions::default()).unwrap();
+    assert_eq!(plain.spec.gait_delay_steps, 0);
+    let mut held = centres.clone();
+    held.extend([*centres.last().unwrap(); 3]);
+    let undelayed = plain.gait_logits(&held, 25.0).unwrap();
+    // the same graph, its spec saying that its output lags by 3 steps: frame t is step t + 3
+    edit(&dir, |v| v["gait"]["delay_steps"] = 3.into());
+    let mut delayed = Models::load(&dir, &RuntimeOptions::default()).unwrap();
+    assert_eq!(delayed.spec.gait_delay_steps, 3);
+    let logits = delayed.gait_logits(&centres, 25.0).unwrap();
+    assert_eq!(logits.len(), centres.len());
+    assert_eq!(logits, undelayed[3..].to_vec());
+    assert_ne!(logits, undelayed[..centres.len()].to_vec());
+    assert!(delayed.gait_logits(&[], 25.0).unwrap().is_empty());
+    let err = infer::Pipeline::new(delayed, infer::PipelineConfig::default()).unwrap_err();
+    assert!(
+        matches!(&err, Error::SpecMismatch { field, found, .. } if field == "gait.delay_steps" && found == "3"),
+        "{err}"
+    );
+    assert!(err.to_string().contains("live"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
