@@ -88,11 +88,7 @@ impl Models {
         period_ms: f64,
     ) -> Result<Vec<[f32; 4]>, Error> {
         let (mut steps, last) = schedule(centres, period_ms, self.spec.gait_period_ms);
-        let delay = if steps.is_empty() {
-            0
-        } else {
-            self.spec.gait_delay_steps
-        };
+        let delay = self.spec.gait_delay_steps;
         if let Some(&held) = steps.last() {
             steps.extend(std::iter::repeat_n(held, delay));
         }
