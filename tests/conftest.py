@@ -28,3 +28,21 @@ def ltgad_bin() -> Path:
     subprocess.run(["cargo", "build", "-q", "--bin", "ltgad"], cwd=REPO, check=True)
     target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
     return target / "debug" / "ltgad"
+
+
+@pytest.fixture(scope="session")
+def undelayed_models(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The shipped models with their gait graph read without its delay (`gait.delay_steps` 0 in a
+    copy of the spec): every scan's frame is then final at once, for checks scan by scan. The
+    phase is the graph's output at the scan's own step (which the shipped graph means for a step
+    `delay_steps` earlier)."""
+    import json
+    import shutil
+
+    out = tmp_path_factory.mktemp("undelayed")
+    for name in ("model-spec.json", "tracker.onnx", "gait.onnx"):
+        shutil.copy(REPO / "models" / name, out / name)
+    spec = json.loads((out / "model-spec.json").read_text())
+    spec["gait"]["delay_steps"] = 0
+    (out / "model-spec.json").write_text(json.dumps(spec, indent=2))
+    return out

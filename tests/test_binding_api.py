@@ -24,12 +24,14 @@ def walk() -> ltgad.Recording:
     return ltgad.simulate(120, seed=8, occlusions=True)
 
 
-def test_push_takes_the_recordings_own_float32_points(walk):
+def test_push_takes_the_recordings_own_float32_points(walk, undelayed_models):
     assert walk.points.dtype == np.float32
-    as32, as64 = ltgad.Tracker(models=MODELS), ltgad.Tracker(models=MODELS)
+    # every frame final at its own scan: no smoothing, the gait graph read without its delay
+    as32 = ltgad.Tracker(models=undelayed_models, smoothing_ms=0)
+    as64 = ltgad.Tracker(models=undelayed_models, smoothing_ms=0)
     for frame in walk.points:  # (P, 2) float32 with NaN padding, as the recording holds it
-        a = as32.push(frame)
-        b = as64.push(frame.astype(np.float64))
+        [a] = as32.push(frame)
+        [b] = as64.push(frame.astype(np.float64))
         assert a["decoded"] == b["decoded"]
         np.testing.assert_array_equal(a["grid"], b["grid"])
     assert a["points_in_box"] > 0
@@ -135,8 +137,12 @@ def test_yaw_is_in_degrees_like_the_command_line():
     # Counter-clockwise seen from above: x towards the user's left, y towards the user.
     np.testing.assert_allclose(turned, _rotate(straight, 30.0), atol=1e-9)
     # The tracker applies the same mounting to raw scans.
-    mounted = ltgad.Tracker(models=MODELS, yaw_deg=30.0).push_scan(ranges)
-    by_hand = ltgad.Tracker(models=MODELS).push(turned)
+    mounted_tracker, by_hand_tracker = (
+        ltgad.Tracker(models=MODELS, yaw_deg=30.0),
+        ltgad.Tracker(models=MODELS),
+    )
+    [mounted] = mounted_tracker.push_scan(ranges) + mounted_tracker.reset()  # a one-scan segment
+    [by_hand] = by_hand_tracker.push(turned) + by_hand_tracker.reset()
     assert mounted["decoded"] == by_hand["decoded"]
     for bad in (float("nan"), float("inf"), 180.5, -400.0):
         with pytest.raises(ValueError, match=r"yaw_deg must be a finite angle in \[-180, 180\]"):

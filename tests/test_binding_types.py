@@ -158,8 +158,11 @@ def _conforms(value: object, hint: object, where: str) -> list[str]:
 def tracked():
     walk = ltgad.simulate(200, seed=4)
     tracker = ltgad.Tracker()
-    frames = [tracker.push(p) for p in walk.points[:5]]
-    return frames, tracker.state, tracker.track(walk)
+    frames = [f for p in walk.points[:5] for f in tracker.push(p)]
+    state = tracker.state
+    frames += tracker.reset()
+    assert len(frames) == 5
+    return frames, state, tracker.track(walk)
 
 
 def test_frames_state_and_tracks_are_their_typed_dicts(tracked):

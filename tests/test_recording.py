@@ -178,13 +178,15 @@ def test_scans_and_predictions_are_what_the_run_saw(walk):
         legs_end, gait_end = line.index(',"gait":'), line.index(',"latency_us":')
         assert track[len(head) :] == line[len(head) : legs_end] + line[gait_end:]
         assert gait[len(head) :] == line[legs_end:gait_end] + "}"
-    # One parameters message per stride, the --gait-out line without its channel name, logged at
-    # the scan where the stride was committed.
+    # One parameters message per stride, the --gait-out line without its channel name, stamped with
+    # the scan where the stride was committed and logged when that scan's frame became final: at
+    # the receive time of a scan 100 ms (the fixed lag) or more later.
     host_times = {json.loads(line)["timestamp_ms"]: json.loads(line)["host_time_ns"] for line in lines}
     for (message, recorded), line in zip(parameters, strides, strict=True):
         assert line["channel"] == "/gait/parameters"
         assert recorded == {k: v for k, v in line.items() if k != "channel"}
-        assert message.log_time == host_times[recorded["timestamp_ms"]] == recorded["host_time_ns"]
+        assert host_times[recorded["timestamp_ms"]] == recorded["host_time_ns"]
+        assert 80_000_000 <= message.log_time - recorded["host_time_ns"] <= 1_000_000_000
         assert message.publish_time == recorded["timestamp_ms"] * 1_000_000
     counted = [p["parameters"]["strides"] + p["parameters"]["strides_excluded"] for _, p in parameters]
     assert counted == list(range(1, len(parameters) + 1)), "one more stride per message"

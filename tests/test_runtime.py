@@ -59,11 +59,12 @@ def _frames(rec: ltgad.Recording) -> list[np.ndarray]:
     return [p[~np.isnan(p).any(1)] for p in pts]
 
 
-def test_frame_by_frame_matches_onnxruntime_python(walk):
-    tracker, ref = ltgad.Tracker(models=MODELS), Reference()
+def test_frame_by_frame_matches_onnxruntime_python(walk, undelayed_models):
+    # every frame final at its own scan: no smoothing, the gait graph read without its delay
+    tracker, ref = ltgad.Tracker(models=undelayed_models, smoothing_ms=0), Reference()
     worst_grid = worst_logits = 0.0
     for points in _frames(walk):
-        frame = tracker.push(points)
+        [frame] = tracker.push(points)  # unsmoothed: each scan's frame is final at once
         raster = ltgad.rasterize(points[None]).astype(np.float32)[:, None]
         grid = ref.run("tracker", raster)[0]
         centres = np.asarray([frame["decoded"]], np.float32)
@@ -81,8 +82,16 @@ def test_batch_tracking_matches_frame_by_frame(walk):
     tracker = ltgad.Tracker(models=MODELS)
     batch = tracker.track(walk)
     stream = ltgad.Tracker(models=MODELS)
-    decoded = np.asarray([stream.push(p)["decoded"] for p in _frames(walk)], np.float32)
+    times = [round(k * walk.period_ms) for k in range(len(walk))]
+    live = [f for p, t in zip(_frames(walk), times, strict=True) for f in stream.push(p, t)] + stream.reset()
+    assert [f["timestamp_ms"] for f in live] == [round(k * walk.period_ms) for k in range(len(walk))]
+    decoded = np.asarray([f["decoded"] for f in live], np.float32)
     assert np.abs(batch["decoded"] - decoded).max() <= 1e-5
+    # the smoothed legs too: live frames, 100 ms after their scans, are the batch ones
+    centers = np.asarray([[f["legs"][s][c] for s in ("right", "left") for c in "xy"] for f in live])
+    assert np.abs(batch["centers"] - centers).max() <= 1e-9
+    raw = ltgad.Tracker(models=MODELS, smoothing_ms=0).track(walk)["centers"]
+    assert np.abs(raw - centers).max() > 1e-3, "the default tracker smooths"
     assert (batch["segment"] == 0).all() and (batch["gait_code"] >= 1).all()
     np.testing.assert_allclose(batch["probabilities"].sum(1), 1.0, atol=1e-5)
     # The tracker's own gait graph on the same centres at the walk's period gives the same logits
@@ -91,16 +100,20 @@ def test_batch_tracking_matches_frame_by_frame(walk):
     decoded = np.ascontiguousarray(batch["decoded"])
     again = tracker.gait_logits(decoded, period_ms=walk.period_ms)
     np.testing.assert_array_equal(again, batch["gait_logits"])
-    # At the graph's own period (the default) each frame is one step: onnxruntime's own run agrees.
+    # At the graph's own period (the default) each frame is one step: onnxruntime's own run agrees, read in
+    # place (frame t from step t + delay, the last centre held for the tail).
     one_step = tracker.gait_logits(decoded)
+    delay = _spec()["gait"]["delay_steps"]
+    assert delay == 4
+    held = np.concatenate([decoded, np.repeat(decoded[-1:], delay, 0)])
     ref = Reference()
-    logits = np.concatenate([ref.run("gait", decoded[i : i + 128]) for i in range(0, len(walk), 128)])
-    assert np.abs(logits - one_step).max() <= 1e-5
+    logits = np.concatenate([ref.run("gait", held[i : i + 128]) for i in range(0, len(held), 128)])
+    assert np.abs(logits[delay:] - one_step).max() <= 1e-5
     assert np.abs(one_step - batch["gait_logits"]).max() > 1e-3, "28 ms frames are not 25 ms steps"
 
 
-def test_state_is_visible_settable_and_reset(walk):
-    tracker = ltgad.Tracker(models=MODELS)
+def test_state_is_visible_settable_and_reset(walk, undelayed_models):
+    tracker = ltgad.Tracker(models=undelayed_models, smoothing_ms=0)
     spec = _spec()
     frames = _frames(walk)
     for p in frames[:20]:
@@ -109,12 +122,12 @@ def test_state_is_visible_settable_and_reset(walk):
     shapes = [int(np.prod(s["shape"])) for s in spec["tracker"]["state"]]
     assert [len(a) for a in saved["tracker"]] == shapes
     assert all(np.abs(a).sum() > 0 for a in saved["tracker"] + saved["gait"])
-    after = [tracker.push(p)["grid"] for p in frames[20:30]]
-    tracker.reset()
+    after = [tracker.push(p)[0]["grid"] for p in frames[20:30]]
+    assert tracker.reset() == []
     assert tracker.segment == 1
     assert all(np.abs(a).sum() == 0 for a in tracker.state["tracker"] + tracker.state["gait"])
     tracker.state = saved
-    again = [tracker.push(p)["grid"] for p in frames[20:30]]
+    again = [tracker.push(p)[0]["grid"] for p in frames[20:30]]
     np.testing.assert_array_equal(np.asarray(after), np.asarray(again))
     with pytest.raises(ltgad.InferenceError):
         tracker.state = {"tracker": [np.zeros(3, np.float32)], "gait": saved["gait"]}
@@ -126,7 +139,10 @@ def test_bad_models_and_bad_scans_are_clear_errors(tmp_path):
     tracker = ltgad.Tracker(models=MODELS)
     with pytest.raises(ltgad.InferenceError, match="ranges, expected"):
         tracker.push_scan(np.full(10, 500.0), first_step=0)
-    frame = tracker.push_scan(np.full(682, np.nan))
+    assert tracker.push_scan(np.full(682, np.nan)) == [], "final 100 ms later"
+    [frame] = tracker.reset()
+    with pytest.raises(ltgad.InferenceError, match="smoothing window"):
+        ltgad.Tracker(models=MODELS, smoothing_ms=-1)
     assert frame["points_in_box"] == 0 and frame["legs"]["right"]["occluded"]
 
 

@@ -79,8 +79,8 @@ class GaitConfig:
     velocity_lag: int = 4
     # graph steps by which the phase output lags its input (0 = off): the phase of step t is read at step
     # t + delay, with that many steps of the walk after it in view (`gait.delay_steps` in model-spec.json: batch
-    # tracking reads such a graph in place, the live pipeline refuses it)
-    delay: int = 0
+    # tracking reads such a graph in place, and the live pipeline gives each frame its phase that many steps later)
+    delay: int = 4
 
 
 @dataclass
@@ -263,7 +263,7 @@ PRESETS: dict[str, tuple[str, ...]] = {
     # (non-residual) tracker, gait from the absolute centres, +-15 px shifts, no other augmentation
     "thesis": _words(
         """cnn.head=fc cnn.conv2=full cnn.out_activation=relu tracker.residual=false tracker.gate=0 gait.inputs=absolute
-        gait.velocity_lag=0 data.shift_mode=fixed data.stride_p=0
+        gait.velocity_lag=0 gait.delay=0 data.shift_mode=fixed data.stride_p=0
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1

@@ -185,7 +185,7 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
     # steps the graph once per period whatever the sensor's scan period
     gait_spec["frame_period_ms"] = GAIT_PERIOD_MS
     # graph steps by which the output lags the input: step t's phase is the output at step t + delay_steps (batch
-    # tracking reads it in place; the live pipeline refuses a delayed graph)
+    # tracking reads it in place; the live pipeline holds each frame back until its phase is there)
     gait_spec["delay_steps"] = b.gait.delay
     gait_spec["input"]["values"] = "decoded leg centres in metres (x_right, y_right, x_left, y_left), walker frame"
     gait_spec["output"]["values"] = "unnormalised scores of the gait classes (softmax for probabilities)"

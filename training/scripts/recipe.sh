@@ -7,7 +7,8 @@
 # quantisation of simulated x, label offset 0.025 m, the legs moved apart along the walk by up to 0.2 m on 30 % of
 # the CNN frames (not in the pretraining); gait windows with the legs' separation scaled about
 # their midpoint by 0.4-1.3 across (narrow bases) and 0.5-1.4 along the walk (short steps; gait_width,
-# gait_length), and tracked windows both from the tracker and from the CNN alone (gait_tracked_cnn); a CNN stage of
+# gait_length), and tracked windows both from the tracker and from the CNN alone (gait_tracked_cnn); each window's
+# phases read 4 graph steps (100 ms) late, with that much of the walk after them in view (gait.delay=4); a CNN stage of
 # 3900 steps, and the CNN and tracker stages keep their last step (select_cnn=last, select=last).
 # So RECIPE and STAGED add nothing; they stay as the place for a variant.
 # A script's first command, `source "$(dirname "$0")/recipe.sh"`, also sets strict mode and moves to the

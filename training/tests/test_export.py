@@ -341,8 +341,8 @@ def test_mirror_averaged_cnn_is_equivariant_and_keeps_parity_in_both_runtimes(
     export(bundle, to_dict(cfg), tmp_path)
     torch_grid = TorchRunner(bundle).track(points)
     np.testing.assert_allclose(OnnxRunner(tmp_path).track(points), torch_grid, atol=1e-4)
-    rust = ltgad.Tracker(models=tmp_path)
-    rust_grid = np.stack([np.asarray(rust.push(p[np.isfinite(p).all(1)])["grid"]) for p in points])
+    rust = ltgad.Tracker(models=tmp_path, smoothing_ms=0)
+    rust_grid = np.stack([np.asarray(rust.push(p[np.isfinite(p).all(1)])[0]["grid"]) for p in points])
     np.testing.assert_allclose(rust_grid, torch_grid, atol=1e-4)
     spec = json.loads((tmp_path / "model-spec.json").read_text())
     assert spec["config"]["cnn"]["mirror_average"] is True

@@ -103,8 +103,9 @@ def test_a_delayed_gait_graph_learns_each_step_late_and_is_read_back_in_place(tm
     spec = export(bundle, to_dict(cfg), tmp_path)  # the runtime reads it in place too
     assert spec["gait"]["delay_steps"] == 3
     np.testing.assert_allclose(OnnxRunner(tmp_path).gait(centers), logits, atol=1e-4)
-    with pytest.raises(ltgad.LtgadError, match=r"gait\.delay_steps.*live"):  # the live pipeline refuses it
-        ltgad.Tracker(tmp_path)
+    rust = ltgad.Tracker(tmp_path, smoothing_ms=0)  # and the runtime, whose live frames wait 3 steps
+    np.testing.assert_allclose(rust.gait_logits(centers), logits, atol=1e-4)
+    assert rust.lag_ms == 75.0
     cfg.gait.delay = -1
     with pytest.raises(ValueError, match=r"gait\.delay must"):
         Bundle(cfg.cnn, cfg.tracker, cfg.gait)

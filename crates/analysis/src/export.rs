@@ -3,8 +3,8 @@
 //! walks.
 //!
 //! Points are the scans' walker-frame points inside the raster box (as in the shared LTGAD
-//! recordings); `centers.csv` holds the predicted centres (0 where there is no prediction or no
-//! estimate), `gait_states.csv` the predicted phases, `period.txt` the sensor's scan period, and
+//! recordings); `centers.csv` holds the predicted centres, each prediction on the frame of its
+//! scan (0 where there is no prediction or no estimate), `gait_states.csv` the predicted phases, `period.txt` the sensor's scan period, and
 //! `valid.txt`/`gait_valid.txt` one segment per run of scans between discontinuities (a recorded
 //! discontinuity or reconnect, or a sensor clock that does not advance). Without predictions,
 //! `centers.csv` is all zeros (unlabelled) and there are no gait files. The folder is written
@@ -16,7 +16,11 @@ use anyhow::{Context, Result};
 use dataset::{Recording, Segment};
 use geom::{BoundingBox, ScanGeometry};
 use record::{metadata, DiagnosticEvent, Entry, Reader, RecordError};
+use std::collections::VecDeque;
 use std::path::Path;
+
+/// Scans a prediction is looked up among (the newest): far more than a prediction's lag.
+const RECENT: usize = 1024;
 
 /// What an export wrote.
 #[derive(Debug, Clone)]
@@ -71,6 +75,9 @@ fn read(file: &Path, name: String) -> Result<Exported> {
     let mut starts = vec![0usize];
     let mut points = Vec::new();
     let mut last_ms: Option<u64> = None;
+    // The recent scans' frames by (receive time, sensor time): a prediction is final a fixed time
+    // after its scan (`infer::lag`), so it is written after the scans that follow its own.
+    let mut recent: VecDeque<((u64, u64), usize)> = VecDeque::with_capacity(RECENT);
     let mut ended = None;
     let new_segment = |starts: &mut Vec<usize>, at: usize| {
         if starts.last() != Some(&at) {
@@ -114,17 +121,22 @@ fn read(file: &Path, name: String) -> Result<Exported> {
                     .iter()
                     .filter(|p| bbox.contains_with_margin(p[0], p[1], 0.0))
                     .map(|p| [p[0] as f32, p[1] as f32]);
+                if recent.len() == RECENT {
+                    recent.pop_front();
+                }
+                recent.push_back(((scan.host_time_ns, scan.sensor_time_ms), rec.frames()));
                 rec.push_frame(inside, [0.0; 4])?;
                 codes.push(0);
             }
             Ok(Entry::Prediction(p)) => {
-                let (Some(last), Some(code)) = (rec.frames().checked_sub(1), codes.last_mut())
-                else {
+                let key = (p.host_time_ns, p.timestamp_ms);
+                let Some(&(_, frame)) = recent.iter().rev().find(|(k, _)| *k == key) else {
                     continue;
                 };
+                let code = &mut codes[frame];
                 let finite = |v: f64| if v.is_finite() { v as f32 } else { 0.0 };
                 let (r, l) = (p.legs.right, p.legs.left);
-                rec.set_frame_centers(last, [finite(r.x), finite(r.y), finite(l.x), finite(l.y)])?;
+                rec.set_frame_centers(frame, [finite(r.x), finite(r.y), finite(l.x), finite(l.y)])?;
                 *code = p.gait.phase.code();
                 predictions += 1;
             }

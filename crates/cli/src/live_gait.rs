@@ -11,8 +11,21 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// Frames the live smoother lags behind (8 at 40 Hz is 200 ms).
+/// Frames the phases are read ahead in all (8 at 40 Hz is 200 ms): a delayed gait graph's own
+/// delay (`gait.delay_steps`, in frames at the sensor's period) plus the live smoother's lag.
 pub const LAG_FRAMES: usize = 8;
+
+/// How far after its frame the gait graph of `models` reads a phase, ms.
+pub fn gait_delay_ms(models: &infer::Models) -> f64 {
+    models.spec.gait_delay_steps as f64 * models.spec.gait_period_ms
+}
+
+/// The live smoother's lag, frames, for a gait graph that already reads `delay_ms` ahead at
+/// frames `period_ms` apart: what [`LAG_FRAMES`] leaves.
+pub fn smoother_lag(delay_ms: f64, period_ms: f64) -> usize {
+    let ahead = (delay_ms / period_ms).round().max(0.0) as usize;
+    LAG_FRAMES.saturating_sub(ahead)
+}
 /// Seconds of walking the live parameters summarise.
 pub const WINDOW_S: f64 = 60.0;
 
@@ -28,6 +41,8 @@ struct Line<'a> {
 pub struct GaitChannel {
     live: Option<LiveGait>,
     period_ms: f64,
+    /// How far ahead the gait graph reads its phases, ms.
+    delay_ms: f64,
     class_weights: Option<[f32; 4]>,
     out: Option<(PathBuf, BufWriter<File>)>,
     /// The analysis's segment: the pipeline's, plus one for every time the user left the view.
@@ -37,8 +52,13 @@ pub struct GaitChannel {
 }
 
 impl GaitChannel {
-    /// Undoing `class_weights` (if any), writing to `out` (if given).
-    pub fn new(class_weights: Option<[f32; 4]>, out: Option<&Path>) -> Result<GaitChannel> {
+    /// Undoing `class_weights` (if any), writing to `out` (if given), for a gait graph that reads
+    /// its phases `delay_ms` after their frames.
+    pub fn new(
+        class_weights: Option<[f32; 4]>,
+        delay_ms: f64,
+        out: Option<&Path>,
+    ) -> Result<GaitChannel> {
         let out = match out {
             Some(p) => {
                 let f = File::create(p).with_context(|| format!("creating {}", p.display()))?;
@@ -49,6 +69,7 @@ impl GaitChannel {
         Ok(GaitChannel {
             live: None,
             period_ms: 0.0,
+            delay_ms,
             class_weights,
             out,
             segment: 0,
@@ -62,7 +83,7 @@ impl GaitChannel {
             let chain = ChainConfig::at(period_ms / 1000.0);
             let live = LiveGait::new(
                 &chain,
-                LAG_FRAMES,
+                smoother_lag(self.delay_ms, period_ms),
                 self.class_weights,
                 Config::default(),
                 WINDOW_S,

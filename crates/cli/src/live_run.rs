@@ -9,7 +9,7 @@ use crate::outputs::Outputs;
 use crate::presence::Presence;
 use crate::{reach, recording, status};
 use geom::ScanGeometry;
-use infer::{Pipeline, ScanInput};
+use infer::{Frame, Pipeline, ScanInput};
 use record::DiagnosticEvent;
 use scip::{Endpoint, Event};
 use std::time::{Duration, Instant};
@@ -34,6 +34,8 @@ pub struct LiveRun {
     last_retry: Option<(String, Instant)>,
     /// Why the sensor could not be reached, last time it could not.
     pub last_failure: Option<String>,
+    /// The frames the pipeline made final with the last scan (reused).
+    ready: Vec<Frame>,
 }
 
 impl LiveRun {
@@ -55,6 +57,7 @@ impl LiveRun {
             presence: Presence::default(),
             last_retry: None,
             last_failure: None,
+            ready: Vec::with_capacity(16),
         }
     }
 
@@ -99,11 +102,14 @@ impl LiveRun {
                 return Ok(true);
             }
             Event::Scan(scan) => {
-                let Some((geometry, period_ms)) = self.geometry.as_ref() else {
+                let Some((geometry, period_ms)) = self.geometry else {
                     return Ok(false);
                 };
-                if let Some(reset) = self.continuity.scan(scan.sensor_time_ms, *period_ms) {
-                    self.pipeline.reset();
+                if let Some(reset) = self.continuity.scan(scan.sensor_time_ms, period_ms) {
+                    // the old segment's last frames come out before the reset is logged
+                    self.ready.clear();
+                    self.ready.extend_from_slice(self.pipeline.reset()?);
+                    self.emit()?;
                     let text = format!(
                         "{}: tracking state reset, segment {}",
                         reset.describe(),
@@ -128,39 +134,12 @@ impl LiveRun {
                     sensor_time_ms: scan.sensor_time_ms,
                     host_time_ns: scan.host_time_ns,
                 };
-                match self.pipeline.push_scan(geometry, &input) {
-                    Ok(frame) => {
-                        self.summary.scan(frame.prediction.latency_us);
-                        if let Some(present) = self
-                            .presence
-                            .update(frame.points_in_box, &frame.prediction.legs)
-                        {
-                            let (event, text) = if present {
-                                (DiagnosticEvent::Present, "a user is in view")
-                            } else {
-                                (
-                                    DiagnosticEvent::Absent,
-                                    "no user in view: gait not analysed",
-                                )
-                            };
-                            eprintln!("{text}");
-                            if let Some(r) = &self.outputs.recorder {
-                                r.event(event, text);
-                            }
-                        }
-                        let present = self.presence.present();
-                        self.summary.present_scans += u64::from(present);
-                        let emitted = self.outputs.frame_seen(frame, present)?;
-                        let mut w = self.window.lock().expect("status window");
-                        w.present = present;
-                        w.scan(&frame.prediction);
-                        if let Some(g) = &emitted.stride {
-                            w.gait = Some(g.parameters);
-                            self.summary.strides = g.parameters.strides;
-                        }
-                        if let (Some(r), 1) = (&self.outputs.recorder, self.summary.scans % 20) {
-                            w.recording = recording::status_note(r);
-                        }
+                match self.pipeline.push_scan(&geometry, &input) {
+                    Ok(frames) => {
+                        self.ready.clear();
+                        self.ready.extend_from_slice(frames);
+                        self.summary.scan(self.pipeline.stage_times().stages[6]);
+                        self.emit()?;
                     }
                     Err(err) => {
                         self.summary.rejected += 1;
@@ -203,6 +182,53 @@ impl LiveRun {
         }
         Ok(false)
     }
+
+    /// Ends the run: the frames still waiting for scans after them are made final and go out.
+    pub fn finish(&mut self) -> anyhow::Result<()> {
+        self.ready.clear();
+        self.ready.extend_from_slice(self.pipeline.reset()?);
+        self.emit()
+    }
+
+    /// Sends the frames in `self.ready` (final, oldest first) to the presence rule, the outputs
+    /// and the status line.
+    fn emit(&mut self) -> anyhow::Result<()> {
+        for i in 0..self.ready.len() {
+            let frame = self.ready[i];
+            if let Some(present) = self
+                .presence
+                .update(frame.points_in_box, &frame.prediction.legs)
+            {
+                let (event, text) = if present {
+                    (DiagnosticEvent::Present, "a user is in view")
+                } else {
+                    (
+                        DiagnosticEvent::Absent,
+                        "no user in view: gait not analysed",
+                    )
+                };
+                eprintln!("{text}");
+                if let Some(r) = &self.outputs.recorder {
+                    r.event(event, text);
+                }
+            }
+            let present = self.presence.present();
+            self.summary.frames += 1;
+            self.summary.present_scans += u64::from(present);
+            let emitted = self.outputs.frame_seen(&frame, present)?;
+            let mut w = self.window.lock().expect("status window");
+            w.present = present;
+            w.scan(&frame.prediction);
+            if let Some(g) = &emitted.stride {
+                w.gait = Some(g.parameters);
+                self.summary.strides = g.parameters.strides;
+            }
+            if let (Some(r), 1) = (&self.outputs.recorder, self.summary.frames % 20) {
+                w.recording = recording::status_note(r);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Latencies kept for the summary's percentiles (1.6 MB).
@@ -213,7 +239,9 @@ const LATENCY_SAMPLES: usize = 200_000;
 pub struct Summary {
     /// Scans tracked.
     pub scans: u64,
-    /// Scans tracked while a user was in view.
+    /// Frames made final (every tracked scan's, once the run has finished).
+    pub frames: u64,
+    /// Frames made final while a user was in view.
     pub present_scans: u64,
     /// Strides in the last gait window.
     pub strides: usize,
@@ -225,7 +253,8 @@ pub struct Summary {
 }
 
 impl Summary {
-    fn scan(&mut self, latency_us: u64) {
+    fn scan(&mut self, latency: Duration) {
+        let latency_us = latency.as_micros() as u64;
         self.scans += 1;
         // Bounded (a service runs for days): the first LATENCY_SAMPLES values, then a uniform
         // reservoir sample of all of them (a fixed multiplicative hash picks the slot).

@@ -1,6 +1,7 @@
 //! `ltgad`: the command-line entry point. The only place that picks exit codes:
 //! 0 success, 1 runtime error (message on stderr), 2 usage error (clap's own).
 
+mod agreement;
 mod cli;
 mod commands;
 mod config;

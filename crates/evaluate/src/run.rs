@@ -19,8 +19,11 @@ use std::path::{Path, PathBuf};
 /// The metrics of one recording, or of all together.
 #[derive(Debug, Clone, Serialize)]
 pub struct RecordingReport {
-    /// Tracking accuracy.
+    /// Tracking accuracy of the tracker's decoded centres.
     pub tracking: TrackingSummary,
+    /// Tracking accuracy of the legs the runtime outputs: filtered and averaged over
+    /// ±[`infer::DEFAULT_SMOOTHING_MS`] (what `ltgad run` prints and records).
+    pub legs: TrackingSummary,
     /// Gait from the tracked centres.
     pub gait: GaitSummary,
     /// Gait from the annotated centres.
@@ -43,6 +46,8 @@ pub struct Report {
 struct Tally {
     errors: Vec<f64>,
     swaps: Vec<bool>,
+    leg_errors: Vec<f64>,
+    leg_swaps: Vec<bool>,
     gait_pred: Vec<usize>,
     gait_true: Vec<usize>,
     annotated_pred: Vec<usize>,
@@ -53,6 +58,8 @@ impl Tally {
     fn extend(&mut self, other: &Tally) {
         self.errors.extend(&other.errors);
         self.swaps.extend(&other.swaps);
+        self.leg_errors.extend(&other.leg_errors);
+        self.leg_swaps.extend(&other.leg_swaps);
         self.gait_pred.extend(&other.gait_pred);
         self.gait_true.extend(&other.gait_true);
         self.annotated_pred.extend(&other.annotated_pred);
@@ -62,6 +69,7 @@ impl Tally {
     fn report(&self) -> RecordingReport {
         RecordingReport {
             tracking: tracking_summary(&self.errors, &self.swaps),
+            legs: tracking_summary(&self.leg_errors, &self.leg_swaps),
             gait: gait_summary(&self.gait_pred, &self.gait_true),
             gait_from_annotations: gait_summary(&self.annotated_pred, &self.annotated_true),
         }
@@ -135,6 +143,10 @@ pub fn evaluate(
             if inside {
                 tally.errors.extend(leg_errors(&track.decoded[k], truth));
                 tally.swaps.push(swapped(&track.decoded[k], truth));
+                let legs = &segment.frames[k].prediction.legs;
+                let out = [legs.right.x, legs.right.y, legs.left.x, legs.left.y].map(|v| v as f32);
+                tally.leg_errors.extend(leg_errors(&out, truth));
+                tally.leg_swaps.push(swapped(&out, truth));
             }
             // Code 0 (unlabelled) has no state: only labelled frames count.
             if let Some(state) = GaitState::from_code(codes[r][frame]) {

@@ -18,6 +18,9 @@ pub struct Frame {
     pub decoded: [f32; 4],
     /// Points of the scan inside the raster box.
     pub points_in_box: usize,
+    /// The gait graph's logits the phase comes from (for a delayed graph, those of the step
+    /// `gait.delay_steps` after the frame's).
+    pub gait_logits: [f32; 4],
 }
 
 impl Default for Frame {
@@ -37,6 +40,7 @@ impl Default for Frame {
             },
             decoded: [f32::NAN; 4],
             points_in_box: 0,
+            gait_logits: [0.0; 4],
         }
     }
 }

@@ -20,6 +20,7 @@
 //!   sensor's period.
 //! - [`frame`]: the output of one scan ([`Frame`]: a [`geom::Prediction`] and what the pipeline saw)
 //!   and the steps after the tracker graph.
+//! - [`lag`]: the fixed-lag output (legs smoothed over a window in time, a delayed gait graph).
 //! - [`pipeline`]: the per-scan pipeline.
 //! - [`offline`]: whole segments at once, on several threads.
 #![deny(missing_docs)]
@@ -29,6 +30,7 @@ pub mod frame;
 pub mod gait_clock;
 pub mod graph;
 pub mod kalman;
+pub mod lag;
 pub mod models;
 pub mod offline;
 pub mod pipeline;
@@ -40,6 +42,7 @@ pub use error::Error;
 pub use frame::{Frame, OcclusionConfig};
 pub use gait_clock::{GaitClock, DEFAULT_GAIT_PERIOD_MS};
 pub use kalman::{FilterConfig, LegFilter};
+pub use lag::DEFAULT_SMOOTHING_MS;
 pub use offline::{frames_of, track_segments, SegmentFrames, SegmentTrack};
 pub use pipeline::{Pipeline, PipelineConfig, ScanInput, StageTimes, STAGES};
 

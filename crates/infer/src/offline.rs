@@ -5,6 +5,7 @@
 
 use crate::frame::{gait_of, Frame, PostProcess};
 use crate::gait_clock::schedule;
+use crate::lag::{half_width, sample, smoothed, Sample};
 use crate::models::Models;
 use crate::pipeline::PipelineConfig;
 use crate::runtime::RuntimeOptions;
@@ -103,9 +104,10 @@ impl Models {
     }
 }
 
-/// The per-scan frames of a segment tracked in batch: the filters and occlusion flags of the
-/// live pipeline run over the batch outputs, frame `k` at `k · period_ms`, all in `segment`.
-/// `frames` are the segment's points (the ones `track` was computed from). `latency_us` is 0.
+/// The per-scan frames of a segment tracked in batch: the filters, occlusion flags and smoothing
+/// window ([`crate::lag`]) of the live pipeline run over the batch outputs, frame `k` at
+/// `k · period_ms` rounded to the millisecond, all in `segment`. `frames` are the segment's points (the ones `track` was
+/// computed from). `latency_us` is 0.
 pub fn frames_of(
     track: &SegmentTrack,
     frames: &[&[[f32; 2]]],
@@ -121,15 +123,17 @@ pub fn frames_of(
     let mut post = PostProcess::new(grid, config.occlusion, config.filter);
     let mut out = Vec::with_capacity(frames.len());
     for (k, points) in frames.iter().enumerate() {
-        let time_ms = k as f64 * period_ms;
+        // the sensor's time stamps are whole milliseconds: the live pipeline's times
+        let time_ms = (k as f64 * period_ms).round();
         let mut frame = Frame {
             decoded: track.decoded[k],
             ..Frame::default()
         };
         let p = &mut frame.prediction;
-        p.timestamp_ms = time_ms.round() as u64;
+        p.timestamp_ms = time_ms as u64;
         p.segment = segment;
         p.gait = gait_of(&track.gait_logits[k]);
+        frame.gait_logits = track.gait_logits[k];
         let pts = points
             .iter()
             .filter(|p| !geom::is_no_point(f64::from(p[0]), f64::from(p[1])))
@@ -140,6 +144,28 @@ pub fn frames_of(
             .filter(|p| raster.cell(f64::from(p[0]), f64::from(p[1])).is_some())
             .count();
         out.push(frame);
+    }
+    if config.smoothing_ms > 0.0 && !out.is_empty() {
+        let filtered: Vec<(f64, [Sample; 2])> = out
+            .iter()
+            .map(|f| {
+                let l = &f.prediction.legs;
+                let t = f.prediction.timestamp_ms as f64;
+                (t, [sample(&l.right), sample(&l.left)])
+            })
+            .collect();
+        let (first, last) = (filtered[0].0, filtered[filtered.len() - 1].0);
+        let mut scratch = Vec::new();
+        for (frame, &(time_ms, own)) in out.iter_mut().zip(&filtered) {
+            let half = half_width(config.smoothing_ms, time_ms, first, last);
+            let legs = &mut frame.prediction.legs;
+            for (leg, out) in [&mut legs.right, &mut legs.left].into_iter().enumerate() {
+                let from = filtered.partition_point(|s| s.0 < time_ms - half - 1.0);
+                let samples = filtered[from..].iter().map(|(t, ps)| (*t, ps));
+                let samples = samples.take_while(|s| s.0 <= time_ms + half + 1.0);
+                [out.x, out.y] = smoothed(samples, time_ms, half, own[leg], &mut scratch);
+            }
+        }
     }
     out
 }

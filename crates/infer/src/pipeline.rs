@@ -3,6 +3,7 @@
 use crate::frame::{gait_of, Frame, OcclusionConfig, PostProcess};
 use crate::gait_clock::GaitClock;
 use crate::kalman::FilterConfig;
+use crate::lag::{FixedLag, DEFAULT_SMOOTHING_MS, MAX_SMOOTHING_MS};
 use crate::models::Models;
 use crate::state::State;
 use crate::Error;
@@ -15,7 +16,7 @@ pub const STAGES: [&str; 7] = [
 ];
 
 /// How the pipeline turns scans into legs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PipelineConfig {
     /// How the laser sits on the walker.
     pub mounting: Mounting,
@@ -23,6 +24,20 @@ pub struct PipelineConfig {
     pub filter: FilterConfig,
     /// When a leg counts as occluded.
     pub occlusion: OcclusionConfig,
+    /// Half-width of the window the legs' positions are averaged over, ms (0: no smoothing;
+    /// see [`crate::lag`]).
+    pub smoothing_ms: f64,
+}
+
+impl Default for PipelineConfig {
+    fn default() -> Self {
+        PipelineConfig {
+            mounting: Mounting::default(),
+            filter: FilterConfig::default(),
+            occlusion: OcclusionConfig::default(),
+            smoothing_ms: DEFAULT_SMOOTHING_MS,
+        }
+    }
 }
 
 /// One scan as the driver delivers it.
@@ -49,7 +64,8 @@ pub struct StageTimes {
     pub stages: [Duration; 7],
 }
 
-/// The live pipeline: owns both graphs, the recurrent state and the filters.
+/// The live pipeline: owns both graphs, the recurrent state, the filters and the queue of frames
+/// not yet final ([`crate::lag`]).
 #[derive(Debug)]
 pub struct Pipeline {
     models: Models,
@@ -62,30 +78,25 @@ pub struct Pipeline {
     times: StageTimes,
     gait_clock: GaitClock,
     gait_steps: Vec<[f32; 4]>,
+    lag: FixedLag,
 }
 
 impl Pipeline {
-    /// A pipeline at the start of segment 0 with zero state. Models whose gait graph is delayed
-    /// (`gait.delay_steps` > 0) are refused: a scan's phase would come that many steps after the
-    /// scan, and the live frame carries the phase of its own scan (batch tracking,
-    /// [`Models::gait_logits`], reads such graphs in place).
+    /// A pipeline at the start of segment 0 with zero state. A smoothing window outside
+    /// `[0, 1000]` ms is refused.
     pub fn new(models: Models, config: PipelineConfig) -> Result<Pipeline, Error> {
-        if models.spec.gait_delay_steps > 0 {
-            return Err(Error::SpecMismatch {
-                path: models.spec.path.clone(),
-                field: "gait.delay_steps".into(),
-                expected:
-                    "0 for live use (the live pipeline gives each scan the phase of that scan; \
-                           batch tracking reads delayed gait graphs)"
-                        .into(),
-                found: models.spec.gait_delay_steps.to_string(),
-            });
+        if !(0.0..=MAX_SMOOTHING_MS).contains(&config.smoothing_ms) {
+            return Err(Error::Input(format!(
+                "smoothing window: expected 0 to {MAX_SMOOTHING_MS} ms each side, got {}",
+                config.smoothing_ms
+            )));
         }
         let grid = LabelGrid {
             bbox: models.raster.bbox,
             ..LabelGrid::default()
         };
         let gait_clock = GaitClock::new(models.spec.gait_period_ms);
+        let lag = FixedLag::new(config.smoothing_ms, models.spec.gait_delay_steps);
         Ok(Pipeline {
             state: models.zero_state(),
             post: PostProcess::new(grid, config.occlusion, config.filter),
@@ -97,7 +108,16 @@ impl Pipeline {
             times: StageTimes::default(),
             gait_clock,
             gait_steps: Vec::with_capacity(64),
+            lag,
         })
+    }
+
+    /// How long after its scan a frame becomes final at most, ms: the smoothing window's
+    /// half-width or the gait graph's delay, whichever is longer (plus up to one scan, the scan
+    /// that completes the window).
+    pub fn lag_ms(&self) -> f64 {
+        let gait = self.lag.delay() as f64 * self.models.spec.gait_period_ms;
+        self.config.smoothing_ms.max(gait)
     }
 
     /// The models in use.
@@ -142,13 +162,37 @@ impl Pipeline {
         self.segment
     }
 
-    /// Starts a new segment: zero recurrent state, filters restarted, `segment` incremented.
-    /// Call it at every discontinuity (reconnect, dropped scans, a new recording segment).
-    pub fn reset(&mut self) {
+    /// Ends the segment and starts a new one: the segment's frames not yet returned are made
+    /// final and returned (see [`crate::lag`]), then the recurrent state is zeroed, the filters
+    /// restart and `segment` increments. Call it at every discontinuity (reconnect, dropped
+    /// scans, a new recording segment) and at the end of a run, so that no frame is lost.
+    pub fn reset(&mut self) -> Result<&[Frame], Error> {
+        self.lag.begin();
+        self.end_segment()?;
+        Ok(self.lag.ready())
+    }
+
+    /// Runs the held tail of a delayed gait graph, finishes the pending frames and zeroes
+    /// everything for the next segment (the ready frames are kept).
+    fn end_segment(&mut self) -> Result<(), Error> {
+        if let Some((held, steps)) = self.lag.tail() {
+            for _ in 0..steps {
+                self.models.gait.input_mut().copy_from_slice(&held);
+                let logits = self.models.gait.step(&mut self.state.gait)?;
+                self.lag.gait_step(held, logits);
+            }
+        }
+        self.lag.end_segment();
         self.state.reset();
         self.post.reset();
         self.gait_clock.reset();
         self.segment += 1;
+        Ok(())
+    }
+
+    /// The tracker grids of the frames the last call returned, in the same order.
+    pub fn ready_grids(&self) -> impl ExactSizeIterator<Item = &[f32]> {
+        self.lag.ready_grids()
     }
 
     /// Stage times of the last scan.
@@ -156,13 +200,13 @@ impl Pipeline {
         &self.times
     }
 
-    /// The tracker graph's grid (294 values) of the last scan.
+    /// The tracker graph's grid (294 values) of the last scan (which may not be final yet).
     pub fn last_grid(&self) -> &[f32] {
         self.models.tracker.last_output()
     }
 
     /// The gait graph's logits of its last step (due by the last scan's time; see
-    /// [`crate::gait_clock`]).
+    /// [`crate::gait_clock`]; for a delayed graph, the phase of a step `gait.delay_steps` before).
     pub fn last_logits(&self) -> &[f32] {
         self.models.gait.last_output()
     }
@@ -172,13 +216,17 @@ impl Pipeline {
         &self.points
     }
 
-    /// Runs one scan. The ranges must match the scan's step range and cluster, inside the
-    /// sensor's `[AMIN, AMAX]`; otherwise nothing changes and an [`Error::BeamCount`] says why.
+    /// Runs one scan and returns the frames that became final, oldest first: none while the
+    /// scan's window is open, several when a segment ended ([`crate::lag`]); with no smoothing
+    /// and no gait delay, exactly the scan's own. A scan earlier than the previous one (a sensor
+    /// whose clock restarted) starts a new segment first. The ranges must match the scan's step
+    /// range and cluster, inside the sensor's `[AMIN, AMAX]`; otherwise nothing changes and an
+    /// [`Error::BeamCount`] says why.
     pub fn push_scan(
         &mut self,
         geometry: &ScanGeometry,
         scan: &ScanInput,
-    ) -> Result<&Frame, Error> {
+    ) -> Result<&[Frame], Error> {
         let start = Instant::now();
         let cluster = scan.cluster.max(1);
         let inside = scan.first_step >= geometry.amin
@@ -207,19 +255,19 @@ impl Pipeline {
             &mut self.points,
         );
         let points_time = start.elapsed();
-        self.run(start, scan.sensor_time_ms, scan.host_time_ns)?;
-        self.times.stages[0] = points_time;
-        Ok(&self.frame)
+        self.run(start, points_time, scan.sensor_time_ms, scan.host_time_ns)?;
+        Ok(self.lag.ready())
     }
 
-    /// Runs one frame of walker-frame points (m) taken at sensor time `time_ms`. NaN, infinite
-    /// and `(0, 0)` points are no points.
+    /// Runs one frame of walker-frame points (m) taken at sensor time `time_ms` and returns the
+    /// frames that became final, as [`Pipeline::push_scan`]. NaN, infinite and `(0, 0)` points
+    /// are no points.
     pub fn push_points(
         &mut self,
         points: &[[f64; 2]],
         time_ms: u64,
         host_time_ns: u64,
-    ) -> Result<&Frame, Error> {
+    ) -> Result<&[Frame], Error> {
         let start = Instant::now();
         self.points.clear();
         self.points.extend(
@@ -228,13 +276,22 @@ impl Pipeline {
                 .filter(|p| p[0].is_finite() && p[1].is_finite() && !geom::is_no_point(p[0], p[1])),
         );
         let points_time = start.elapsed();
-        self.run(start, time_ms, host_time_ns)?;
-        self.times.stages[0] = points_time;
-        Ok(&self.frame)
+        self.run(start, points_time, time_ms, host_time_ns)?;
+        Ok(self.lag.ready())
     }
 
-    /// Raster, tracker, decode, filter and gait on `self.points`.
-    fn run(&mut self, start: Instant, time_ms: u64, host_time_ns: u64) -> Result<(), Error> {
+    /// Raster, tracker, decode, filter, gait and the fixed-lag queue on `self.points`.
+    fn run(
+        &mut self,
+        start: Instant,
+        points_time: Duration,
+        time_ms: u64,
+        host_time_ns: u64,
+    ) -> Result<(), Error> {
+        self.lag.begin();
+        if self.lag.newest_ms().is_some_and(|t| (time_ms as f64) < t) {
+            self.end_segment()?;
+        }
         let mut lap = Instant::now();
         let mut times = [Duration::ZERO; 7];
         let mut mark = |i: usize, lap: &mut Instant| {
@@ -271,18 +328,27 @@ impl Pipeline {
             .advance(time_ms as f64, frame.decoded, &mut self.gait_steps);
         for centres in &self.gait_steps {
             self.models.gait.input_mut().copy_from_slice(centres);
-            self.models.gait.step(&mut self.state.gait)?;
+            let logits = self.models.gait.step(&mut self.state.gait)?;
+            self.lag.gait_step(*centres, logits);
         }
-        frame.prediction.gait = gait_of(self.models.gait.last_output());
+        let logits = self.models.gait.last_output();
+        frame.gait_logits = [logits[0], logits[1], logits[2], logits[3]];
+        frame.prediction.gait = gait_of(logits);
         mark(5, &mut lap);
         let p = &mut frame.prediction;
         p.timestamp_ms = time_ms;
         p.host_time_ns = host_time_ns;
         p.segment = self.segment;
         frame.points_in_box = in_box;
+        times[0] = points_time;
         times[6] = start.elapsed();
         frame.prediction.latency_us = times[6].as_micros() as u64;
         self.times.stages = times;
+        self.lag.push(
+            self.frame,
+            time_ms as f64,
+            self.models.tracker.last_output(),
+        );
         Ok(())
     }
 }

@@ -60,10 +60,9 @@ fn steady_state_scans_allocate_nothing() {
         };
         p.push_scan(&geometry, &input)
             .unwrap()
-            .prediction
-            .legs
-            .right
-            .x
+            .iter()
+            .map(|f| f.prediction.legs.right.x)
+            .sum::<f64>()
     };
     for s in &scans[..50] {
         run(&mut p, s);
@@ -73,7 +72,9 @@ fn steady_state_scans_allocate_nothing() {
     for s in &scans[50..] {
         sum += run(&mut p, s);
     }
-    p.reset();
+    let tail = p.reset().unwrap();
+    assert_eq!(tail.len(), 4, "the smoothing window's last frames");
+    sum += tail.iter().map(|f| f.prediction.legs.right.x).sum::<f64>();
     for s in &scans[..50] {
         sum += run(&mut p, s);
     }

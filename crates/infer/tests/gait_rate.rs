@@ -28,22 +28,24 @@ fn walk(model: Model, frames: usize) -> (Vec<Vec<[f32; 2]>>, f64) {
     (points, period)
 }
 
-/// The gait logits of every frame pushed live, frame `k` at `k · period` ms.
+/// The gait logits of every frame pushed live, frame `k` at `k · period` ms (the shipped graph,
+/// delayed: the frames come out once their phase is there, the last ones at the reset).
 fn live_logits(points: &[Vec<[f32; 2]>], period: f64) -> Vec<Vec<f32>> {
     let mut p = Pipeline::new(common::models(), PipelineConfig::default()).unwrap();
-    points
-        .iter()
-        .enumerate()
-        .map(|(k, pts)| {
-            let pts: Vec<[f64; 2]> = pts
-                .iter()
-                .map(|q| [f64::from(q[0]), f64::from(q[1])])
-                .collect();
-            p.push_points(&pts, (k as f64 * period).round() as u64, 0)
-                .unwrap();
-            p.last_logits().to_vec()
-        })
-        .collect()
+    assert!(p.models().spec.gait_delay_steps > 0);
+    let mut out = Vec::new();
+    for (k, pts) in points.iter().enumerate() {
+        let pts: Vec<[f64; 2]> = pts
+            .iter()
+            .map(|q| [f64::from(q[0]), f64::from(q[1])])
+            .collect();
+        let frames = p
+            .push_points(&pts, (k as f64 * period).round() as u64, 0)
+            .unwrap();
+        out.extend(frames.iter().map(|f| f.gait_logits.to_vec()));
+    }
+    out.extend(p.reset().unwrap().iter().map(|f| f.gait_logits.to_vec()));
+    out
 }
 
 fn worst(a: &[Vec<f32>], b: &[[f32; 4]]) -> f32 {
@@ -72,7 +74,8 @@ fn live_and_batch_agree_at_every_sensor_period() {
 
 #[test]
 fn at_the_graphs_period_each_frame_is_one_step_and_elsewhere_it_is_not() {
-    let mut models = common::models();
+    // the graph read without its delay: the logits of a frame are the graph's at its own step
+    let mut models = common::undelayed();
     assert_eq!(models.spec.gait_period_ms, 25.0);
     let centres: Vec<[f32; 4]> = (0..120)
         .map(|k| {

@@ -38,12 +38,20 @@ fn push(
         sensor_time_ms: scan.1,
         host_time_ns: 0,
     };
-    let frame = *p.push_scan(g, &input).unwrap();
+    let frames = p.push_scan(g, &input).unwrap();
+    assert_eq!(frames.len(), 1, "unsmoothed, every scan is final at once");
+    let frame = frames[0];
     (frame, p.last_grid().to_vec())
 }
 
+/// A pipeline whose every scan is final at once (no smoothing window, the gait graph read
+/// without its delay), for scan-by-scan checks.
 fn pipeline() -> Pipeline {
-    Pipeline::new(common::models(), PipelineConfig::default()).unwrap()
+    let config = PipelineConfig {
+        smoothing_ms: 0.0,
+        ..PipelineConfig::default()
+    };
+    Pipeline::new(common::undelayed(), config).unwrap()
 }
 
 #[test]
@@ -86,7 +94,7 @@ fn state_is_carried_copied_and_reset() {
     assert!(diff > 1e-3, "carried and zero state agree to {diff}");
 
     // A reset is a fresh start: same outputs as a new pipeline, next segment, zero state.
-    a.reset();
+    assert!(a.reset().unwrap().is_empty(), "no frame was pending");
     assert_eq!(a.segment(), 1);
     assert!(a.state().tracker.is_zero() && a.state().gait.is_zero());
     let mut c = pipeline();
@@ -163,7 +171,7 @@ fn bad_scans_are_refused_and_change_nothing() {
 #[test]
 fn no_points_nan_and_infinite_points_are_handled() {
     let mut p = pipeline();
-    let f = *p.push_points(&[], 0, 0).unwrap();
+    let f = p.push_points(&[], 0, 0).unwrap()[0];
     assert!(
         f.prediction.legs.right.occluded && f.prediction.legs.left.occluded,
         "no support without points"
@@ -181,7 +189,7 @@ fn no_points_nan_and_infinite_points_are_handled() {
         [0.0, 0.0],
         [0.1, f64::NEG_INFINITY],
     ];
-    let g = *p.push_points(&junk, 25, 0).unwrap();
+    let g = p.push_points(&junk, 25, 0).unwrap()[0];
     assert_eq!(g.points_in_box, 0);
     assert!(g.prediction.legs.right.x.is_finite() && g.prediction.legs.left.y.is_finite());
 }
@@ -196,17 +204,23 @@ fn shin(c: [f64; 2], r: f64, out: &mut Vec<[f64; 2]>) {
 }
 
 /// Both shins walking away from the walker at `v` m/s, 25 ms apart, from y = 0.45 m for 40 frames
-/// (to 0.85 m at 0.4 m/s): the pipeline's frames, each checked for visible legs and identity.
+/// (to 0.85 m at 0.4 m/s): the frames of the pipeline as shipped (smoothed, the last ones
+/// returned by the reset), each checked for visible legs and identity.
 fn walk_away(v: f64) -> Vec<Frame> {
-    let mut p = pipeline();
-    let mut frames = Vec::new();
+    let mut p = Pipeline::new(common::models(), PipelineConfig::default()).unwrap();
+    let mut out = Vec::new();
     for k in 0..40 {
         let t = k as f64 * 25.0;
         let y = 0.45 + v * t / 1000.0;
         let mut pts = Vec::new();
         shin([-0.12, y], 0.05, &mut pts);
         shin([0.12, y + 0.03], 0.05, &mut pts);
-        let f = *p.push_points(&pts, t as u64, 0).unwrap();
+        out.extend_from_slice(p.push_points(&pts, t as u64, 0).unwrap());
+    }
+    out.extend_from_slice(p.reset().unwrap());
+    assert_eq!(out.len(), 40);
+    let mut frames = Vec::new();
+    for (k, f) in out.into_iter().enumerate() {
         assert!(
             !f.prediction.legs.right.occluded && !f.prediction.legs.left.occluded,
             "frame {k}: {f:?}"

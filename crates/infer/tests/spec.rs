@@ -3,18 +3,10 @@
 
 mod common;
 
-use common::models_copy;
+use common::{edit, models_copy};
 use infer::{Error, Models, RuntimeOptions};
 use serde_json::Value;
 use std::path::Path;
-
-fn edit(dir: &Path, f: impl FnOnce(&mut Value)) {
-    let path = dir.join("model-spec.json");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut v: Value = serde_json::from_str(&text).unwrap();
-    f(&mut v);
-    std::fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
-}
 
 /// One change to a spec.
 type Edit = Box<dyn Fn(&mut Value)>;
@@ -106,7 +98,7 @@ fn the_gait_period_is_read_from_the_spec_and_25_ms_when_absent() {
 }
 
 #[test]
-fn a_delayed_gait_graph_is_read_in_place_in_batch_and_refused_live() {
+fn a_delayed_gait_graph_is_read_in_place_in_batch() {
     let dir = models_copy("delay");
     let centres: Vec<[f32; 4]> = (0..40)
         .map(|k| {
@@ -119,6 +111,7 @@ fn a_delayed_gait_graph_is_read_in_place_in_batch_and_refused_live() {
             ]
         })
         .collect();
+    edit(&dir, |v| v["gait"]["delay_steps"] = 0.into());
     let mut plain = Models::load(&dir, &RuntimeOptions::default()).unwrap();
     assert_eq!(plain.spec.gait_delay_steps, 0);
     let mut held = centres.clone();
@@ -133,12 +126,6 @@ fn a_delayed_gait_graph_is_read_in_place_in_batch_and_refused_live() {
     assert_eq!(logits, undelayed[3..].to_vec());
     assert_ne!(logits, undelayed[..centres.len()].to_vec());
     assert!(delayed.gait_logits(&[], 25.0).unwrap().is_empty());
-    let err = infer::Pipeline::new(delayed, infer::PipelineConfig::default()).unwrap_err();
-    assert!(
-        matches!(&err, Error::SpecMismatch { field, found, .. } if field == "gait.delay_steps" && found == "3"),
-        "{err}"
-    );
-    assert!(err.to_string().contains("live"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

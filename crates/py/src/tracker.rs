@@ -76,15 +76,20 @@ fn state_from(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<RecurrentState> {
 }
 
 impl Tracker {
-    /// The frame's dict plus the raw `grid` (294) and `gait_logits` (4) of the graphs.
-    fn with_outputs<'py>(&self, py: Python<'py>, frame: &Frame) -> PyResult<Bound<'py, PyDict>> {
-        let d = frame_dict(py, frame)?;
-        d.set_item("grid", PyArray1::from_slice(py, self.pipeline.last_grid()))?;
-        d.set_item(
-            "gait_logits",
-            PyArray1::from_slice(py, self.pipeline.last_logits()),
-        )?;
-        Ok(d)
+    /// The frames the pipeline's last call made final, each the frame's dict plus the raw `grid`
+    /// (294) of its scan and the `gait_logits` (4) its phase comes from.
+    fn ready<'py>(&self, py: Python<'py>, frames: &[Frame]) -> PyResult<Bound<'py, PyList>> {
+        let dicts = frames
+            .iter()
+            .zip(self.pipeline.ready_grids())
+            .map(|(frame, grid)| {
+                let d = frame_dict(py, frame)?;
+                d.set_item("grid", PyArray1::from_slice(py, grid))?;
+                d.set_item("gait_logits", PyArray1::from_slice(py, &frame.gait_logits))?;
+                Ok(d)
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, dicts)
     }
 }
 
@@ -94,11 +99,12 @@ impl Tracker {
     /// package) on ONNX Runtime (`ort_lib`, else `$ORT_DYLIB_PATH`, else this interpreter's
     /// `onnxruntime` package, else the runtime's own search). The laser is mounted
     /// `upside_down` or not and turned by `yaw_deg` degrees (counter-clockwise seen from above,
-    /// in [-180, 180]; the CLI's `--yaw-deg`).
+    /// in [-180, 180]; the CLI's `--yaw-deg`). The legs' positions are averaged over
+    /// ±`smoothing_ms` (0-1000 ms; 0: each frame's own), as in `ltgad run`.
     #[new]
     #[pyo3(
-        signature = (models=None, ort_lib=None, upside_down=false, yaw_deg=0.0),
-        text_signature = "(models=None, ort_lib=None, upside_down=False, yaw_deg=0.0)"
+        signature = (models=None, ort_lib=None, upside_down=false, yaw_deg=0.0, smoothing_ms=infer::DEFAULT_SMOOTHING_MS),
+        text_signature = "(models=None, ort_lib=None, upside_down=False, yaw_deg=0.0, smoothing_ms=100.0)"
     )]
     fn new(
         py: Python<'_>,
@@ -106,6 +112,7 @@ impl Tracker {
         ort_lib: Option<PathBuf>,
         upside_down: bool,
         yaw_deg: f64,
+        smoothing_ms: f64,
     ) -> PyResult<Tracker> {
         let yaw = yaw_radians(yaw_deg)?;
         let library = ort_lib.or_else(|| {
@@ -125,6 +132,7 @@ impl Tracker {
                 yaw,
                 offset: [0.0, 0.0],
             },
+            smoothing_ms,
             ..PipelineConfig::default()
         };
         Ok(Tracker {
@@ -137,16 +145,18 @@ impl Tracker {
 
     /// Runs one frame of walker-frame points, float32 or float64 (N, 2) metres (NaN and (0, 0)
     /// rows are no points, so a frame of `Recording.points` goes in as it is) taken at `time_ms`
-    /// (default: 25 ms after the previous frame). Returns the frame (the JSON object of
-    /// `ltgad run --format jsonl`) plus `decoded`, `points_in_box`, and the graphs' raw `grid`
-    /// and `gait_logits`.
+    /// (default: 25 ms after the previous frame). Returns the frames that became final, oldest
+    /// first: none while a frame waits for the scans after it (the smoothing window, a delayed
+    /// gait graph), more than one when a segment ended (a time earlier than the last). Each is
+    /// the JSON object of `ltgad run --format jsonl` plus `decoded`, `points_in_box`, the raw
+    /// `grid` of its scan and the `gait_logits` of its phase.
     #[pyo3(signature = (points, time_ms=None))]
     fn push<'py>(
         &mut self,
         py: Python<'py>,
         points: Floats<'py>,
         time_ms: Option<u64>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyList>> {
         let shape = points.shape();
         if shape.len() != 2 || shape[1] != 2 {
             return Err(PyValueError::new_err(format!(
@@ -161,15 +171,16 @@ impl Tracker {
         let t = time_ms.unwrap_or(self.next_ms);
         self.next_ms = t + DEFAULT_PERIOD_MS;
         let pipeline = &mut self.pipeline;
-        let frame = py
-            .detach(|| pipeline.push_points(&pts, t, 0).copied())
+        let frames = py
+            .detach(|| pipeline.push_points(&pts, t, 0).map(<[Frame]>::to_vec))
             .map_err(Raise::raise)?;
-        self.with_outputs(py, &frame)
+        self.ready(py, &frames)
     }
 
     /// Runs one raw scan of `sensor`: `ranges_mm` (one value per cluster of steps from
     /// `first_step`, default the model's AMIN; values outside [DMIN, DMAX], NaN, infinite or
-    /// negative are no returns) at sensor time `time_ms`. Returns the frame.
+    /// negative are no returns) at sensor time `time_ms`. Returns the frames that became final,
+    /// as `push`.
     #[pyo3(signature = (ranges_mm, time_ms=None, sensor="UBG-04LX-F01", first_step=None, cluster=1))]
     fn push_scan<'py>(
         &mut self,
@@ -179,7 +190,7 @@ impl Tracker {
         sensor: &str,
         first_step: Option<u32>,
         cluster: u32,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    ) -> PyResult<Bound<'py, PyList>> {
         let model = hokuyo::Model::parse(sensor).map_err(unknown_sensor)?;
         let params = model.parameters();
         let geometry = geom::ScanGeometry::from(&params);
@@ -207,15 +218,24 @@ impl Tracker {
             host_time_ns: 0,
         };
         let pipeline = &mut self.pipeline;
-        let frame = py
-            .detach(|| pipeline.push_scan(&geometry, &scan).copied())
+        let frames = py
+            .detach(|| pipeline.push_scan(&geometry, &scan).map(<[Frame]>::to_vec))
             .map_err(Raise::raise)?;
-        self.with_outputs(py, &frame)
+        self.ready(py, &frames)
     }
 
-    /// Starts a new segment: zero recurrent state, filters restarted, `segment` + 1.
-    fn reset(&mut self) {
-        self.pipeline.reset();
+    /// Ends the segment: returns its frames not yet returned (as `push`), then starts a new one
+    /// (zero recurrent state, filters restarted, `segment` + 1). Call it at the end of a walk.
+    fn reset<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let frames = self.pipeline.reset().map_err(Raise::raise)?.to_vec();
+        self.ready(py, &frames)
+    }
+
+    /// How long a frame waits for the scans after it at most, ms (the smoothing window's
+    /// half-width or the gait graph's delay, plus up to one scan).
+    #[getter]
+    fn lag_ms(&self) -> f64 {
+        self.pipeline.lag_ms()
     }
 
     /// The segment the next frame belongs to.

@@ -6,8 +6,9 @@
 //! how many did, and the same for the recorded `/gait/parameters`. A truncated file is replayed up to where it is readable. With `--foxglove` the
 //! replay is also served live (at `--speed 1`, as it happened).
 
+use crate::agreement::{self, Agreement};
 use crate::continuity::Continuity;
-use crate::live_gait::GaitChannel;
+use crate::live_gait::{gait_delay_ms, GaitChannel};
 use crate::models_args::ModelArgs;
 use crate::outputs::{Format, Outputs};
 use crate::presence::Presence;
@@ -74,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     args.output.record.check(&[&args.file])?;
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
-    let gait = GaitChannel::new(class_weights, None)?;
+    let gait = GaitChannel::new(class_weights, gait_delay_ms(&models), None)?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mut reader = Reader::open(&args.file)?;
     // The run record comes first: it says how the laser was mounted.
@@ -122,16 +123,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let view = args.output.live.start(mounting)?;
     let mut outputs = Outputs::new(recorder, view, gait, args.output.format);
-    let window = status::shared();
-    let counters = scip::Counters::default();
     let mut replay = Replay::default();
     // The sensor's geometry and scan period, from its latest record.
     let mut geometry: Option<(ScanGeometry, f64)> = None;
-    let mut last_frame: Option<Prediction> = None;
-    let mut last_stride: Option<GaitParameters> = None;
     let started = Instant::now();
     let mut first_host: Option<u64> = None;
-    let mut next_status_ns = 0;
+    // the status line once a second of the recording, in text format
+    let mut text = (args.output.format == Format::Text).then(|| Text {
+        window: status::shared(),
+        counters: scip::Counters::default(),
+        next_ns: 0,
+    });
     let mut ended = None;
     // The live run's own rules, applied to the recorded scans: where the pipeline resets (a
     // reconnect, a sensor clock that restarted, a long gap; not a lost scan) and when a user is
@@ -177,7 +179,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     anyhow::bail!("{}: a scan before any sensor record", args.file.display());
                 };
                 if continuity.scan(scan.sensor_time_ms, *period_ms).is_some() {
-                    pipeline.reset();
+                    let frames = pipeline.reset()?;
+                    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
                     replay.resets += 1;
                 }
                 let first = *first_host.get_or_insert(scan.host_time_ns);
@@ -202,54 +205,36 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 replay.scans += 1;
                 outputs.recorded_scan(&scan);
                 match pipeline.push_scan(geometry, &input) {
-                    Ok(frame) => {
-                        presence.update(frame.points_in_box, &frame.prediction.legs);
-                        let emitted = outputs.frame_seen(frame, presence.present())?;
-                        if let Some(g) = &emitted.stride {
-                            window.lock().expect("status window").gait = Some(g.parameters);
-                        }
-                        if args.output.format == Format::Text {
-                            window
-                                .lock()
-                                .expect("status window")
-                                .scan(&frame.prediction);
-                            if scan.host_time_ns >= next_status_ns {
-                                next_status_ns = scan.host_time_ns + 1_000_000_000;
-                                let mut w = window.lock().expect("status window");
-                                println!("{}", status::line(&mut w, &counters, Instant::now(), 0));
-                            }
-                        }
-                        last_frame = Some(emitted.prediction);
-                        last_stride = emitted.stride;
+                    Ok(frames) => {
+                        emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?
                     }
                     Err(err) => {
                         replay.rejected += 1;
                         if replay.rejected <= 10 {
                             eprintln!("scan skipped: {err}");
                         }
-                        last_frame = None;
-                        last_stride = None;
                     }
                 }
             }
-            Entry::Prediction(recorded) => {
-                replay
-                    .predictions
-                    .compare(&recorded, last_frame.as_ref(), |p| Prediction {
-                        latency_us: 0,
-                        ..*p
-                    })
-            }
+            Entry::Prediction(recorded) => replay.predictions.recorded(key(&recorded), &recorded),
             Entry::GaitParameters(recorded) => {
-                replay
-                    .strides
-                    .compare(&*recorded, last_stride.as_ref(), |g| *g)
+                let k = (
+                    recorded.segment,
+                    recorded.timestamp_ms,
+                    recorded.host_time_ns,
+                );
+                replay.strides.recorded(k, &recorded)
             }
             // A simulated walk stays scoreable.
             Entry::Truth(truth) => outputs.recorded_truth(*truth),
             _ => {}
         }
     }
+    // the last scans' frames
+    let frames = pipeline.reset()?;
+    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
+    replay.predictions.finish();
+    replay.strides.finish();
     outputs.finish();
     eprintln!("{}", replay.summary(&args.file));
     match ended {
@@ -263,63 +248,78 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Counts of a replay.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct Replay {
     scans: u64,
     rejected: u64,
     resets: u64,
-    predictions: Agreement,
-    strides: Agreement,
+    predictions: Agreement<Prediction>,
+    strides: Agreement<GaitParameters>,
 }
 
-/// How many recorded messages of one kind the replay reproduced, and the first that it did not.
-#[derive(Debug, Default)]
-struct Agreement {
-    recorded: u64,
-    reproduced: u64,
-    first_difference: Option<(String, String)>,
-}
-
-impl Agreement {
-    /// Compares a recorded message with the replayed one of the same scan, both as JSON after
-    /// `comparable` (which clears what measures the run, such as the latency).
-    fn compare<T: serde::Serialize>(
-        &mut self,
-        recorded: &T,
-        replayed: Option<&T>,
-        comparable: impl Fn(&T) -> T,
-    ) {
-        self.recorded += 1;
-        let text = |m: &T| serde_json::to_string(&comparable(m));
-        let (want, got) = (text(recorded), replayed.map(text));
-        match (want, got) {
-            (Ok(want), Some(Ok(got))) if want == got => self.reproduced += 1,
-            (Ok(want), got) => {
-                let got = got.and_then(Result::ok).unwrap_or_else(|| "nothing".into());
-                self.first_difference.get_or_insert((want, got));
-            }
-            _ => {}
+impl Default for Replay {
+    fn default() -> Self {
+        Replay {
+            scans: 0,
+            rejected: 0,
+            resets: 0,
+            predictions: Agreement::new(|p| Prediction {
+                latency_us: 0,
+                ..*p
+            }),
+            strides: Agreement::new(|g| *g),
         }
     }
+}
 
-    /// "; N of M recorded WHAT reproduced exactly NOTE" and the first difference, if any were
-    /// recorded.
-    fn describe(&self, what: &str, note: &str) -> (String, String) {
-        if self.recorded == 0 {
-            return (String::new(), String::new());
+/// The scan a prediction belongs to.
+fn key(p: &Prediction) -> agreement::Key {
+    (p.segment, p.timestamp_ms, p.host_time_ns)
+}
+
+/// The status line of a text replay.
+struct Text {
+    window: status::Shared,
+    counters: scip::Counters,
+    /// When the next line is due, in the recording's receive time.
+    next_ns: u64,
+}
+
+/// Sends frames made final to the presence rule, the outputs, the status line and the comparison
+/// with the recorded ones.
+fn emit(
+    frames: &[infer::Frame],
+    presence: &mut Presence,
+    outputs: &mut Outputs,
+    replay: &mut Replay,
+    text: &mut Option<Text>,
+) -> anyhow::Result<()> {
+    for frame in frames {
+        presence.update(frame.points_in_box, &frame.prediction.legs);
+        let emitted = outputs.frame_seen(frame, presence.present())?;
+        replay
+            .predictions
+            .replayed(key(&emitted.prediction), &emitted.prediction);
+        if let Some(g) = &emitted.stride {
+            replay
+                .strides
+                .replayed((g.segment, g.timestamp_ms, g.host_time_ns), g);
         }
-        let counts = format!(
-            "; {} of {} recorded {what} reproduced exactly{note}",
-            self.reproduced, self.recorded
-        );
-        let difference = match &self.first_difference {
-            Some((want, got)) => {
-                format!("\nfirst difference in the {what}:\n  recorded {want}\n  replayed {got}")
-            }
-            None => String::new(),
+        let Some(t) = text.as_mut() else {
+            continue;
         };
-        (counts, difference)
+        let mut w = t.window.lock().expect("status window");
+        if let Some(g) = &emitted.stride {
+            w.gait = Some(g.parameters);
+        }
+        w.scan(&frame.prediction);
+        let at = frame.prediction.host_time_ns;
+        if at >= t.next_ns {
+            t.next_ns = at + 1_000_000_000;
+            println!("{}", status::line(&mut w, &t.counters, Instant::now(), 0));
+        }
     }
+    Ok(())
 }
 
 impl Replay {

@@ -8,7 +8,7 @@
 //! exits 1 and says why.
 
 use crate::config::Config;
-use crate::live_gait::GaitChannel;
+use crate::live_gait::{gait_delay_ms, GaitChannel};
 use crate::live_run::LiveRun;
 use crate::models_args::ModelArgs;
 pub use crate::outputs::Format;
@@ -205,7 +205,11 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
     let named = named_endpoint(&args)?;
     let models = args.models.load()?;
     let class_weights = crate::models_args::class_weights(&args.models.dir()?)?;
-    let gait = GaitChannel::new(class_weights, args.gait_out.as_deref())?;
+    let gait = GaitChannel::new(
+        class_weights,
+        gait_delay_ms(&models),
+        args.gait_out.as_deref(),
+    )?;
     let models_fields = recording::models_fields(&models, &args.models.dir()?);
     let mounting = config.mounting(args.upside_down, args.yaw_deg);
     let pipeline = Pipeline::new(
@@ -316,6 +320,12 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
             ret.tick(|| Some(r.status().path));
         }
     }
+    // the last scans' frames, still waiting for scans after them, go out (and into the recording)
+    let segments = live.pipeline.segment() + 1;
+    let finished = live.finish();
+    if failed.is_none() {
+        failed = finished.err();
+    }
     printer_stop.store(true, Ordering::SeqCst);
     if let Some(p) = printer {
         let _ = p.join();
@@ -323,7 +333,6 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
     let stats = reader.stats();
     drop(reader);
     let LiveRun {
-        pipeline,
         outputs,
         mut summary,
         last_failure,
@@ -342,7 +351,7 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
         summary.scans,
         started.elapsed().as_secs_f64(),
         summary.present_scans,
-        pipeline.segment() + 1,
+        segments,
         stats.discontinuities,
         p50,
         p99,

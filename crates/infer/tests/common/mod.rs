@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use infer::{Models, RuntimeOptions};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The repository's shipped models.
 pub fn models_dir() -> PathBuf {
@@ -23,4 +23,24 @@ pub fn models_copy(tag: &str) -> PathBuf {
         std::fs::copy(models_dir().join(name), dir.join(name)).unwrap();
     }
     dir
+}
+
+/// Rewrites the `model-spec.json` of `dir` with `f`.
+pub fn edit(dir: &Path, f: impl FnOnce(&mut serde_json::Value)) {
+    let path = dir.join("model-spec.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    f(&mut v);
+    std::fs::write(&path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+}
+
+/// The shipped graphs read without their gait delay (`gait.delay_steps` set to 0 in a copy of the
+/// spec): every scan's frame is final at once, for checks scan by scan. The phase is then the
+/// graph's output at the scan's own step, which the shipped graph means for a step 4 earlier.
+pub fn undelayed() -> Models {
+    let dir = models_copy(&format!("undelayed-{:?}", std::thread::current().id()));
+    edit(&dir, |v| v["gait"]["delay_steps"] = 0.into());
+    let models = Models::load(&dir, &RuntimeOptions::default()).expect("load the undelayed copy");
+    let _ = std::fs::remove_dir_all(&dir);
+    models
 }

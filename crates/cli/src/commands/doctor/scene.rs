@@ -26,17 +26,26 @@ pub struct Seen {
     pub median_points: usize,
 }
 
-/// Runs `scans` through `pipeline` (reset first) as a laser mounted as `mounting` would see them.
+/// Runs `scans` through `pipeline` (reset first, and after them for their last frames) as a laser mounted as `mounting` would see them.
 pub fn seen(
     pipeline: &mut Pipeline,
     mounting: &Mounting,
     geometry: &ScanGeometry,
     scans: &[scip::Scan],
 ) -> anyhow::Result<Seen> {
-    pipeline.reset();
+    let _ = pipeline.reset()?;
     let mut in_box = Vec::with_capacity(scans.len());
     let mut with_user = 0;
     let mut points = Vec::new();
+    let mut count = |frames: &[infer::Frame]| {
+        for frame in frames {
+            in_box.push(frame.points_in_box);
+            with_user += usize::from(presence::shows_user(
+                frame.points_in_box,
+                &frame.prediction.legs,
+            ));
+        }
+    };
     for scan in scans {
         points.clear();
         geometry.points_into(
@@ -46,13 +55,9 @@ pub fn seen(
             &scan.ranges,
             &mut points,
         );
-        let frame = pipeline.push_points(&points, scan.sensor_time_ms, scan.host_time_ns)?;
-        in_box.push(frame.points_in_box);
-        with_user += usize::from(presence::shows_user(
-            frame.points_in_box,
-            &frame.prediction.legs,
-        ));
+        count(pipeline.push_points(&points, scan.sensor_time_ms, scan.host_time_ns)?);
     }
+    count(pipeline.reset()?);
     in_box.sort_unstable();
     Ok(Seen {
         scans: scans.len(),
