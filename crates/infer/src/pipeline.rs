@@ -343,12 +343,14 @@ impl Pipeline {
         times[0] = points_time;
         times[6] = start.elapsed();
         frame.prediction.latency_us = times[6].as_micros() as u64;
-        self.times.stages = times;
         self.lag.push(
             self.frame,
             time_ms as f64,
             self.models.tracker.last_output(),
         );
+        // the stage times' total includes the queue (the frame's own latency cannot: it is queued)
+        times[6] = start.elapsed();
+        self.times.stages = times;
         Ok(())
     }
 }

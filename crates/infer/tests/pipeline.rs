@@ -260,7 +260,7 @@ fn slope_of_positions(frames: &[Frame]) -> f64 {
 #[test]
 fn velocity_of_legs_moving_at_a_known_speed() {
     // Within 2 %: legs that stall where they cross a row of the label grid read 4.9 % low (0.3806 m/s,
-    // the ungated tracker of the models before these); the shipped models read 0.4026 m/s.
+    // the ungated tracker of the third set); the shipped models read 0.4006 m/s (the fourth set 0.4026).
     let v = 0.4;
     let frames = walk_away(v);
     let mean = mean_vy(&frames[15..]);
@@ -272,9 +272,9 @@ fn velocity_of_legs_moving_at_a_known_speed() {
 fn reported_velocity_matches_the_reported_positions() {
     // Whatever the models' placement error, the velocity a frame reports must be the rate at which
     // the positions it reports move: the filter's velocity against the slope of its own positions.
-    // Measured: 0.4026 m/s reported against a slope of 0.3998 m/s (0.7 %) with the shipped models (the
-    // tracker's gate leaves legs in view to the CNN); 0.3806 against 0.3699 m/s (2.9 %) with the models
-    // before them, whose ungated tracker stalled legs at grid rows, 0.380 against 0.372 m/s (2.2 %) with an
+    // Measured: 0.4006 m/s reported against a slope of the averaged positions of 0.3985 m/s (0.5 %) with
+    // the shipped models; 0.4026 against 0.3998 m/s (0.7 %, unaveraged) with the fourth set (the tracker's
+    // gate leaves legs in view to the CNN); 0.3806 against 0.3699 m/s (2.9 %) with the third set, whose ungated tracker stalled legs at grid rows, 0.380 against 0.372 m/s (2.2 %) with an
     // earlier set: within 2 %, so a stall fails.
     let frames = walk_away(0.4);
     let tail = &frames[15..];
