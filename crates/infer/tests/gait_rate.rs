@@ -6,26 +6,10 @@ mod common;
 
 use hokuyo::Model;
 use infer::{Pipeline, PipelineConfig};
-use walker::Options;
 
 /// A simulated walk of `model` (its own scan period): the frames' points and the period.
 fn walk(model: Model, frames: usize) -> (Vec<Vec<[f32; 2]>>, f64) {
-    let sim = walker::simulate(&Options {
-        frames,
-        seed: 3,
-        model,
-        ..Options::default()
-    })
-    .unwrap();
-    let rec = &sim.recording;
-    let period = rec
-        .period_ms()
-        .expect("simulated recordings state their period");
-    assert_eq!(period, model.parameters().scan_period_ms());
-    let points = (0..rec.frames())
-        .map(|i| rec.frame_points(i).to_vec())
-        .collect();
-    (points, period)
+    common::sensor_walk(model, frames, 3)
 }
 
 /// The gait logits of every frame pushed live, frame `k` at `k · period` ms (the shipped graph,

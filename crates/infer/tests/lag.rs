@@ -7,23 +7,10 @@ mod common;
 use common::{edit, models_copy};
 use hokuyo::Model;
 use infer::{Frame, Models, Pipeline, PipelineConfig, RuntimeOptions};
-use walker::Options;
 
 /// A simulated walk of `model` (its own scan period): the frames' points and the period.
 fn walk(model: Model, frames: usize) -> (Vec<Vec<[f32; 2]>>, f64) {
-    let sim = walker::simulate(&Options {
-        frames,
-        seed: 5,
-        model,
-        ..Options::default()
-    })
-    .unwrap();
-    let rec = &sim.recording;
-    let period = rec.period_ms().unwrap();
-    let points = (0..rec.frames())
-        .map(|i| rec.frame_points(i).to_vec())
-        .collect();
-    (points, period)
+    common::sensor_walk(model, frames, 5)
 }
 
 fn as64(pts: &[[f32; 2]]) -> Vec<[f64; 2]> {

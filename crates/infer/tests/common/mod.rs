@@ -44,3 +44,24 @@ pub fn undelayed() -> Models {
     let _ = std::fs::remove_dir_all(&dir);
     models
 }
+
+/// A simulated walk of `model` at its own scan period (seed `seed`): the frames' points and the
+/// period, ms.
+pub fn sensor_walk(model: hokuyo::Model, frames: usize, seed: u64) -> (Vec<Vec<[f32; 2]>>, f64) {
+    let sim = walker::simulate(&walker::Options {
+        frames,
+        seed,
+        model,
+        ..walker::Options::default()
+    })
+    .unwrap();
+    let rec = &sim.recording;
+    let period = rec
+        .period_ms()
+        .expect("simulated recordings state their period");
+    assert_eq!(period, model.parameters().scan_period_ms());
+    let points = (0..rec.frames())
+        .map(|i| rec.frame_points(i).to_vec())
+        .collect();
+    (points, period)
+}
