@@ -147,6 +147,8 @@ fn a_dropped_connection_starts_a_new_segment() {
         "reset after about 40 scans, at {first_new}: {stderr}"
     );
     assert!(stderr.contains("reconnected to"), "{stderr}");
+    // the old segment ended at the lost link (its last frames out then), counted once
+    assert!(stderr.contains(" 2 segments, "), "{stderr}");
 }
 
 #[test]

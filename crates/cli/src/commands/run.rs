@@ -321,7 +321,7 @@ pub fn run(mut args: Args) -> anyhow::Result<()> {
         }
     }
     // the last scans' frames, still waiting for scans after them, go out (and into the recording)
-    let segments = live.pipeline.segment() + 1;
+    let segments = live.segments();
     let finished = live.finish();
     if failed.is_none() {
         failed = finished.err();
