@@ -1,8 +1,8 @@
 //! The scan loop of `ltgad run`: what each event of the sensor supervisor does to the pipeline,
 //! the outputs, the status line and the log. The rules: a lost scan carries the state over, a
 //! real discontinuity resets it ([`crate::continuity`]; a lost link ends the segment at once, so
-//! its last frames, which wait for the scans after them, go out then and not at the reconnect); gait is analysed only while a user is in
-//! view ([`crate::presence`]); a sensor that cannot be reached is waited for, with the reason on
+//! its last frames, which wait for the scans after them, go out then and not at the reconnect);
+//! gait is analysed only while a user is in view ([`crate::presence`]); a sensor that cannot be reached is waited for, with the reason on
 //! the status line and in the log ([`crate::reach`]).
 
 use crate::continuity::{Continuity, Reset};
@@ -37,8 +37,6 @@ pub struct LiveRun {
     pub last_failure: Option<String>,
     /// The frames the pipeline made final with the last scan (reused).
     ready: Vec<Frame>,
-    /// The segment was ended when the link was lost, and no scan has come since.
-    ended: bool,
 }
 
 impl LiveRun {
@@ -61,7 +59,6 @@ impl LiveRun {
             last_retry: None,
             last_failure: None,
             ready: Vec::with_capacity(16),
-            ended: false,
         }
     }
 
@@ -109,13 +106,10 @@ impl LiveRun {
                 let Some((geometry, period_ms)) = self.geometry else {
                     return Ok(false);
                 };
-                let ended = std::mem::take(&mut self.ended);
                 if let Some(reset) = self.continuity.scan(scan.sensor_time_ms, period_ms) {
-                    // the old segment's last frames come out before the reset is logged (unless
-                    // they did when the link was lost)
-                    if !ended {
-                        self.end_segment()?;
-                    }
+                    // the old segment's last frames come out before the reset is logged (after a
+                    // lost link they already have, and the reset changes nothing more)
+                    self.end_segment()?;
                     let text = format!(
                         "{}: tracking state reset, segment {}",
                         reset.describe(),
@@ -160,7 +154,6 @@ impl LiveRun {
                 if gap.link_lost {
                     // the segment is over: its last frames go out now, not at the reconnect
                     self.end_segment()?;
-                    self.ended = true;
                     self.continuity.link_lost();
                     self.presence.reset();
                     let text = format!("link to {} lost ({})", self.endpoint, gap.error);
@@ -194,15 +187,12 @@ impl LiveRun {
 
     /// Ends the run: the frames still waiting for scans after them are made final and go out.
     pub fn finish(&mut self) -> anyhow::Result<()> {
-        if !std::mem::take(&mut self.ended) {
-            self.end_segment()?;
-        }
-        Ok(())
+        self.end_segment()
     }
 
     /// The segments the run has tracked scans in.
     pub fn segments(&self) -> u64 {
-        self.pipeline.segment() + 1 - u64::from(self.ended)
+        (self.pipeline.segment() + u64::from(self.pipeline.segment_started())).max(1)
     }
 
     /// Ends the pipeline's segment: its last frames go out, and a new segment starts.

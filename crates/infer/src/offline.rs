@@ -106,8 +106,8 @@ impl Models {
 
 /// The per-scan frames of a segment tracked in batch: the filters, occlusion flags and smoothing
 /// window ([`crate::lag`]) of the live pipeline run over the batch outputs, frame `k` at
-/// `k · period_ms` rounded to the millisecond, all in `segment`. `frames` are the segment's points (the ones `track` was
-/// computed from). `latency_us` is 0.
+/// `k · period_ms` rounded to the millisecond, all in `segment`. `frames` are the segment's
+/// points (the ones `track` was computed from). `latency_us` is 0.
 pub fn frames_of(
     track: &SegmentTrack,
     frames: &[&[[f32; 2]]],
@@ -158,9 +158,9 @@ pub fn frames_of(
         let mut scratch = Vec::new();
         for (frame, &(time_ms, own)) in out.iter_mut().zip(&filtered) {
             let half = half_width(config.smoothing_ms, time_ms, first, last);
+            let from = filtered.partition_point(|s| s.0 < time_ms - half - 1.0);
             let legs = &mut frame.prediction.legs;
             for (leg, out) in [&mut legs.right, &mut legs.left].into_iter().enumerate() {
-                let from = filtered.partition_point(|s| s.0 < time_ms - half - 1.0);
                 let samples = filtered[from..].iter().map(|(t, ps)| (*t, ps));
                 let samples = samples.take_while(|s| s.0 <= time_ms + half + 1.0);
                 [out.x, out.y] = smoothed(samples, time_ms, half, own[leg], &mut scratch);

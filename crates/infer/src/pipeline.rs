@@ -1,6 +1,6 @@
 //! The per-scan pipeline: scan → points → raster → tracker → decode → filters → gait.
 
-use crate::frame::{gait_of, Frame, OcclusionConfig, PostProcess};
+use crate::frame::{Frame, OcclusionConfig, PostProcess};
 use crate::gait_clock::GaitClock;
 use crate::kalman::FilterConfig;
 use crate::lag::{FixedLag, DEFAULT_SMOOTHING_MS, MAX_SMOOTHING_MS};
@@ -164,17 +164,25 @@ impl Pipeline {
 
     /// Ends the segment and starts a new one: the segment's frames not yet returned are made
     /// final and returned (see [`crate::lag`]), then the recurrent state is zeroed, the filters
-    /// restart and `segment` increments. Call it at every discontinuity (reconnect, dropped
-    /// scans, a new recording segment) and at the end of a run, so that no frame is lost.
+    /// restart and `segment` increments if the segment had a frame (so segments number the
+    /// stretches of frames, and a second reset with no scan between changes nothing more). Call it
+    /// at every discontinuity (reconnect, dropped scans, a new recording segment) and at the end
+    /// of a run, so that no frame is lost.
     pub fn reset(&mut self) -> Result<&[Frame], Error> {
         self.lag.begin();
         self.end_segment()?;
         Ok(self.lag.ready())
     }
 
+    /// Whether a frame has been pushed since the last reset.
+    pub fn segment_started(&self) -> bool {
+        self.lag.newest_ms().is_some()
+    }
+
     /// Runs the held tail of a delayed gait graph, finishes the pending frames and zeroes
     /// everything for the next segment (the ready frames are kept).
     fn end_segment(&mut self) -> Result<(), Error> {
+        let started = self.segment_started();
         if let Some((held, steps)) = self.lag.tail() {
             for _ in 0..steps {
                 self.models.gait.input_mut().copy_from_slice(&held);
@@ -186,7 +194,7 @@ impl Pipeline {
         self.state.reset();
         self.post.reset();
         self.gait_clock.reset();
-        self.segment += 1;
+        self.segment += u64::from(started);
         Ok(())
     }
 
@@ -203,12 +211,6 @@ impl Pipeline {
     /// The tracker graph's grid (294 values) of the last scan (which may not be final yet).
     pub fn last_grid(&self) -> &[f32] {
         self.models.tracker.last_output()
-    }
-
-    /// The gait graph's logits of its last step (due by the last scan's time; see
-    /// [`crate::gait_clock`]; for a delayed graph, the phase of a step `gait.delay_steps` before).
-    pub fn last_logits(&self) -> &[f32] {
-        self.models.gait.last_output()
     }
 
     /// The walker-frame points of the last scan.
@@ -331,9 +333,6 @@ impl Pipeline {
             let logits = self.models.gait.step(&mut self.state.gait)?;
             self.lag.gait_step(*centres, logits);
         }
-        let logits = self.models.gait.last_output();
-        frame.gait_logits = [logits[0], logits[1], logits[2], logits[3]];
-        frame.prediction.gait = gait_of(logits);
         mark(5, &mut lap);
         let p = &mut frame.prediction;
         p.timestamp_ms = time_ms;

@@ -230,6 +230,10 @@ fn a_scan_earlier_than_the_last_starts_a_new_segment_after_the_old_ones_tail() {
         (tail[0].prediction.segment, tail[0].prediction.timestamp_ms),
         (1, 0)
     );
+    // a second reset with no scan between ends nothing more
+    assert_eq!(p.segment(), 2);
+    assert!(p.reset().unwrap().is_empty());
+    assert_eq!(p.segment(), 2);
     assert!(Pipeline::new(common::models(), config(-1.0)).is_err());
     assert!(Pipeline::new(common::models(), config(f64::NAN)).is_err());
 }

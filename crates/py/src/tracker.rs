@@ -225,7 +225,8 @@ impl Tracker {
     }
 
     /// Ends the segment: returns its frames not yet returned (as `push`), then starts a new one
-    /// (zero recurrent state, filters restarted, `segment` + 1). Call it at the end of a walk.
+    /// (zero recurrent state, filters restarted, `segment` + 1 if the segment had a frame). Call
+    /// it at the end of a walk.
     fn reset<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let frames = self.pipeline.reset().map_err(Raise::raise)?.to_vec();
         self.ready(py, &frames)

@@ -154,6 +154,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
                 if geometry.is_some() {
                     // The sensor record is written at every connect: this one is a reconnect.
+                    // The live run ended the segment when the link was lost, before its presence
+                    // rule restarted: its last frames go out here, judged as it judged them.
+                    let frames = pipeline.reset()?;
+                    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
                     continuity.link_lost();
                     presence.reset();
                 }
@@ -164,6 +168,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Entry::Diagnostics(d) => {
                 if d.event == DiagnosticEvent::Reconnected {
+                    let frames = pipeline.reset()?;
+                    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
                     continuity.link_lost();
                     presence.reset();
                 }

@@ -26,7 +26,8 @@ pub struct Seen {
     pub median_points: usize,
 }
 
-/// Runs `scans` through `pipeline` (reset first, and after them for their last frames) as a laser mounted as `mounting` would see them.
+/// Runs `scans` through `pipeline` (reset first, and after them for their last frames) as a
+/// laser mounted as `mounting` would see them.
 pub fn seen(
     pipeline: &mut Pipeline,
     mounting: &Mounting,
