@@ -77,6 +77,10 @@ class GaitConfig:
     # leg velocities (relative inputs only; 0 = off): each leg's displacement over the last velocity_lag graph
     # steps (4 = 100 ms at 25 ms), in m/s, as four more inputs; zero until a segment has that many steps
     velocity_lag: int = 4
+    # walk-relative leg velocities (needs velocity_lag; 0 = off): the same four velocities divided by the walk's own
+    # mean leg speed over the last speed_window graph steps (at least SPEED_MIN m/s), as four more inputs, so that
+    # "a shin moving at a third of its swing speed" reads alike for a slow and a fast walker
+    speed_window: int = 0
     # graph steps by which the phase output lags its input (0 = off): the phase of step t is read at step
     # t + delay, with that many steps of the walk after it in view (`gait.delay_steps` in model-spec.json: batch
     # tracking reads such a graph in place, and the live pipeline gives each frame its phase that many steps later)
@@ -231,7 +235,7 @@ class RunConfig:
     # set's recipe: end to end 81.3 -> 82.0 %, from annotated centres 74.0 -> 76.7 %; within the gait seed's spread)
     gait_tracked_cnn: bool = True
     # extra simulated walks for the gait stage only (true centres and phases; 0 = only the CNN's walks), in
-    # walks of gait_synthetic_chunk frames whose stance share is drawn from gait_stance (empty: data.stance_*)
+    # walks of gait_synthetic_chunk frames whose stance share is drawn from gait_stance (empty: data.stance_*).
     gait_synthetic_frames: int = 0
     gait_synthetic_chunk: int = 600
     gait_stance: tuple[float, ...] = ()
@@ -239,6 +243,13 @@ class RunConfig:
     gait_cadence: tuple[float, ...] = ()
     # the walker of those walks turns every this many seconds (data.turn_every_s for them; 0 = straight on)
     gait_turn_every_s: float = 0.0
+    # the swing speed (data.support_swing_speed; < 0: the CNN's) of every simulated walk the gait stage learns from:
+    # its own and the CNN's (those simulated again, same seeds); 1/3 ends each simulated double support where the
+    # real recordings' annotators end it (training/scripts/ds_kinematic.py), so both teach one definition
+    gait_support_swing_speed: float = -1.0
+    # the gait stage's simulated windows also come from the CNN's walks (data.*); false: from its own alone
+    # (gait_synthetic_*), whose settings may then differ from the CNN's without mixing two definitions
+    gait_cnn_walks: bool = True
     # weight of the double-support loss: per window, (predicted - annotated share of LDS + RDS frames)^2, the
     # predicted share from the class-unweighted probabilities (what the phase decoder reads)
     gait_ds_loss: float = 0.0
@@ -267,7 +278,8 @@ PRESETS: dict[str, tuple[str, ...]] = {
         data.shift_p=0.75 data.rotate_deg=0 data.scale=0 data.dropout_max=0 data.crop_p=0 data.quantise_x=0
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1
-        select_cnn=mean select=mean gait_tracked_cnn=false"""
+        select_cnn=mean select=mean gait_tracked_cnn=false gait.speed_window=0 gait_synthetic_frames=0
+        gait_stance= gait_cadence= gait_support_swing_speed=-1"""
     ),
     # every stage for a few steps on a few simulated walks (under a minute): checks an installation or a data
     # folder (add --set data.real=DIR), not a model to use
@@ -276,7 +288,7 @@ PRESETS: dict[str, tuple[str, ...]] = {
         data.synthetic_chunk=200 train_cnn.batch=16 train_cnn.max_steps=20 train_cnn.eval_every=10
         train_tracker.batch=4 train_tracker.seq_len=24 train_tracker.max_steps=10 train_tracker.eval_every=5
         train_gait.batch=4 train_gait.seq_len=64 train_gait.max_steps=20 train_gait.eval_every=10
-        tracker_variants=2 tracker_synthetic_frames=200"""
+        tracker_variants=2 tracker_synthetic_frames=200 gait_synthetic_frames=200 gait_synthetic_chunk=200"""
     ),
 }
 
@@ -322,7 +334,7 @@ def to_dict(cfg: typing.Any) -> dict[str, typing.Any]:
 # was trained with this value (the old default), not with today's default.
 SAVED_WITHOUT: dict[str, dict[str, typing.Any]] = {
     "cnn": {"conv2": "full"},
-    "gait": {"velocity_lag": 0},
+    "gait": {"velocity_lag": 0, "delay": 0, "speed_window": 0},
     "data": {"stride_p": 0.0},
 }
 

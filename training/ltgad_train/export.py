@@ -204,6 +204,11 @@ def export(bundle: Bundle, config: dict[str, Any], out: Path, extra: dict[str, A
             f"; with each leg's velocity over the last {b.gait.velocity_lag} graph steps (m/s, zero before a "
             "segment's start)"
         )
+    if b.gait.speed_window:
+        gait_spec["input"]["features"] += (
+            f"; with the same velocities divided by the legs' mean speed over the last {b.gait.speed_window} graph "
+            "steps"
+        )
     if b.gait.past:
         gait_spec["input"]["features"] += (
             f" (state past_in/past_out: the last {b.gait.past} steps' centres and 1 each, zeros before a segment's "

@@ -55,7 +55,26 @@ def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
         d.cadence = cfg.gait_cadence
     if cfg.gait_turn_every_s > 0:
         d.turn_every_s = cfg.gait_turn_every_s
+    if cfg.gait_support_swing_speed >= 0:
+        d.support_swing_speed = cfg.gait_support_swing_speed
     return D.simulate(cfg.gait_synthetic_frames, cfg.data.seed + 20_000, False, d, "gait")
+
+
+def cnn_walks(cfg: RunConfig, data: Data) -> list[D.Segment]:
+    """The CNN's simulated training walks as the gait stage learns from them (none without `gait_cnn_walks`):
+    `data.syn_train`, or, when `gait_support_swing_speed` sets another swing speed, the same walks (the same
+    seeds and settings) simulated with it, so every simulated window ends its double supports the same way."""
+    if not cfg.gait_cnn_walks:
+        return []
+    d = cfg.data
+    if cfg.gait_support_swing_speed < 0 or cfg.gait_support_swing_speed == d.support_swing_speed:
+        return data.syn_train
+    d = copy.copy(d)
+    d.support_swing_speed = cfg.gait_support_swing_speed
+    walks = list(D.simulate(d.synthetic_frames, d.seed, False, d)) if d.synthetic_frames else []
+    if d.occlusion_frames:
+        walks += D.simulate(d.occlusion_frames, d.seed + 1000, True, d)
+    return walks
 
 
 def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, list[D.Segment]]:
@@ -96,7 +115,9 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
         return res
 
     with_tracked = mix["tracked"] > 0
-    synthetic = [s for s in [*data.syn_train, *gait_synthetic(cfg)] if (s.gait > 0).any()]
+    if mix["synthetic"] > 0 and not cfg.gait_cnn_walks and cfg.gait_synthetic_frames <= 0:
+        raise ValueError("gait_cnn_walks=false leaves the synthetic gait source empty: set gait_synthetic_frames > 0")
+    synthetic = [s for s in [*cnn_walks(cfg, data), *gait_synthetic(cfg)] if (s.gait > 0).any()]
     return {
         "annotated": ann_train if mix["annotated"] > 0 else [],
         "tracked": tracked(data.real_train, True) if with_tracked else [],

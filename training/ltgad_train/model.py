@@ -28,6 +28,8 @@ WALK_MIN_SPREAD = 0.02
 # the graph's step (s) and the speed (m/s) that the leg velocities are divided by (a swing foot: about 1 m/s)
 GAIT_STEP_S = 0.025
 VELOCITY_SCALE = 0.5
+# floor (m/s) of the mean leg speed that the walk-relative velocities are divided by (a patient standing still)
+SPEED_MIN = 0.05
 
 
 def _conv_block(cin: int, cout: int, kernel: int, stride: int = 1, padding: int = 0) -> list[nn.Module]:
@@ -253,15 +255,19 @@ class GaitNet(nn.Module):
             raise ValueError("gait.walk_window must be 0, or >= 1 with relative, unidirectional inputs")
         if cfg.velocity_lag < 0 or (cfg.velocity_lag and (not self.relative or cfg.bidirectional)):
             raise ValueError("gait.velocity_lag must be 0, or >= 1 with relative, unidirectional inputs")
+        if cfg.speed_window < 0 or (cfg.speed_window and not cfg.velocity_lag):
+            raise ValueError("gait.speed_window must be 0, or >= 1 with gait.velocity_lag >= 1")
         self.walk_window = cfg.walk_window
         self.velocity_lag = cfg.velocity_lag
+        self.speed_window = cfg.speed_window
         if cfg.delay < 0 or (cfg.delay and cfg.bidirectional):
             raise ValueError(f"gait.delay must be 0, or >= 1 with a unidirectional network, got {cfg.delay}")
         self.delay = cfg.delay
         # earlier steps the streaming state keeps (the `past` state tensor; 0 = none)
-        self.past = max(self.walk_window - 1, self.velocity_lag)
+        self.past = max(self.walk_window - 1, self.velocity_lag + max(self.speed_window - 1, 0))
         n_in = 2 if self.relative else 4
-        n_rnn = n_in + (2 if self.walk_window else 0) + (4 if self.velocity_lag else 0)
+        extra = (2 if self.walk_window else 0) + (4 if self.velocity_lag else 0) + (4 if self.speed_window else 0)
+        n_rnn = n_in + extra
         self.rnn = _rnn(cfg.cell, n_rnn, cfg.hidden, cfg.layers, cfg.dropout, cfg.bidirectional)
         width = cfg.hidden * (2 if cfg.bidirectional else 1)
         self.head = nn.Linear(width, GAIT_CLASSES) if cfg.head else nn.Identity()
@@ -310,6 +316,19 @@ class GaitNet(nn.Module):
         scale = self.velocity_lag * GAIT_STEP_S * VELOCITY_SCALE
         return (now[..., :4] - then[..., :4]) * then[..., 4:5] / scale
 
+    def relative_velocities(self, seq: torch.Tensor, steps: int) -> torch.Tensor:
+        """(B, T, 4) the velocities of `velocities` divided by the mean leg speed over the last `speed_window`
+        steps (this one included; steps before the segment's start left out; at least SPEED_MIN m/s)."""
+        k = self.speed_window - 1 + steps
+        vel = self.velocities(seq, k)  # (B, K - 1 + T, 4), VELOCITY_SCALE units
+        valid = seq[:, seq.shape[1] - k - self.velocity_lag : seq.shape[1] - self.velocity_lag, 4]  # (B, K-1+T)
+        speed = (vel[..., 0:2].norm(dim=-1) + vel[..., 2:4].norm(dim=-1)) / 2
+        sums = torch.stack([speed * valid, valid], 1)  # (B, 2, K - 1 + T)
+        kernel = torch.ones(2, 1, self.speed_window, dtype=seq.dtype, device=seq.device)
+        window = nn.functional.conv1d(sums, kernel, groups=2)  # (B, 2, T)
+        mean = (window[:, 0] / window[:, 1].clamp_min(1.0)).clamp_min(SPEED_MIN / VELOCITY_SCALE)
+        return vel[:, vel.shape[1] - steps :] / mean.unsqueeze(-1)
+
     def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
         feats = self.features(centers)
         x = (feats - self.mean) / self.std  # (B, T, 4 or 2)
@@ -321,6 +340,7 @@ class GaitNet(nn.Module):
         steps = centers.shape[1]
         extra = [self.walk_scores(seq, steps)] if self.walk_window else []
         extra += [self.velocities(seq, steps)] if self.velocity_lag else []
+        extra += [self.relative_velocities(seq, steps)] if self.speed_window else []
         y, rnn_state = _run(self.rnn, torch.cat([x, *extra], -1), None if state is None else state[:-1])
         return self.head(y), (*rnn_state, seq[:, seq.shape[1] - self.past :])
 

@@ -14,10 +14,10 @@ import torch
 from tiny_models import tiny_bundle, tiny_config
 
 from ltgad_train import data as D
-from ltgad_train.config import REPO_ROOT, to_dict
+from ltgad_train.config import REPO_ROOT, GaitConfig, to_dict
 from ltgad_train.evaluate import OnnxRunner, TorchRunner
 from ltgad_train.export import export, parity, strip_provenance
-from ltgad_train.model import Bundle
+from ltgad_train.model import Bundle, GaitNet
 
 
 def test_parity_torch_vs_onnxruntime(exported: tuple[Bundle, Path], segments: list[D.Segment]) -> None:
@@ -212,6 +212,44 @@ def test_leg_velocities_stream_and_read_a_steady_drift(tmp_path: Path, walk_wind
     frames = [walk[i : i + 1] for i in range(len(walk))]
     np.testing.assert_allclose(runner._stream("gait", frames), whole, atol=1e-5)  # one step at a time, state carried
     np.testing.assert_allclose(np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk)), whole, atol=1e-4)
+
+
+def test_walk_relative_velocities_stream_and_read_alike_at_any_speed(tmp_path: Path) -> None:
+    cfg = tiny_config()
+    cfg.gait.inputs, cfg.gait.velocity_lag, cfg.gait.speed_window = "relative", 4, 20
+    torch.manual_seed(0)
+    bundle = Bundle(cfg.cnn, cfg.tracker, cfg.gait).eval()
+    g = bundle.gait
+    assert g.past == 4 + 19
+    t = np.arange(120, dtype=np.float32) * 0.025
+    walk = np.stack([-0.07 + 0 * t, 0.6 + 0.15 * np.sin(4 * t), 0.07 + 0 * t, 0.6 - 0.15 * np.sin(4 * t)], -1)
+    faster = walk.copy()
+    faster[:, [1, 3]] = 0.6 + 2 * (walk[:, [1, 3]] - 0.6)  # the same rhythm, the legs twice as fast
+
+    def relative(w: np.ndarray) -> np.ndarray:
+        return g.relative_velocities(g.with_past(torch.from_numpy(w)[None], g.past_state(1)), len(w))[0].numpy()
+
+    r, rf = relative(walk), relative(faster)
+    np.testing.assert_array_equal(r[:4], 0)  # no earlier step yet: nothing measured
+    np.testing.assert_allclose(r[4:], rf[4:], atol=1e-5)  # divided by the walk's own speed: alike
+    assert np.abs(r[30:, 1]).max() > 1.0  # and not a constant
+    v = g.velocities(g.with_past(torch.from_numpy(walk)[None], g.past_state(1)), len(walk))[0].numpy()
+    speed = (np.linalg.norm(v[5:25, 0:2], axis=1) + np.linalg.norm(v[5:25, 2:4], axis=1)) / 2  # steps 5-24
+    np.testing.assert_allclose(r[24], v[24] / speed.mean(), rtol=1e-4)  # step 24's window: steps 5-24 (4 is 0)
+    still = np.tile(walk[:1], (40, 1))  # a patient standing still: divided by the floor, not by zero
+    assert np.isfinite(relative(still)).all() and not relative(still).any()
+    spec = export(bundle, to_dict(cfg), tmp_path)
+    assert spec["gait"]["state"][2]["shape"] == [1, 23, 5]
+    assert "mean speed over the last 20 graph steps" in spec["gait"]["input"]["features"]
+    whole = TorchRunner(bundle).gait(walk)
+    frames = [walk[i : i + 1] for i in range(len(walk))]
+    np.testing.assert_allclose(OnnxRunner(tmp_path)._stream("gait", frames), whole, atol=1e-5)
+    np.testing.assert_allclose(np.asarray(ltgad.Tracker(models=tmp_path).gait_logits(walk)), whole, atol=1e-4)
+
+
+def test_walk_relative_velocities_need_the_velocities() -> None:
+    with pytest.raises(ValueError, match=r"gait\.speed_window"):
+        GaitNet(GaitConfig(velocity_lag=0, speed_window=20))
 
 
 def _conv_multiply_adds(cnn: torch.nn.Module) -> int:

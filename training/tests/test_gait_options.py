@@ -1,5 +1,5 @@
 """Gait-stage options: windows whose double supports are shorter or longer (`gait_ds_warp`), class weights, a
-gait graph whose phases lag its input (`gait.delay`)."""
+gait graph whose phases lag its input (`gait.delay`), the gait stage's own simulated walks."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from ltgad_train import data as D
 from ltgad_train.config import to_dict
 from ltgad_train.evaluate import OnnxRunner, TorchRunner
 from ltgad_train.export import export
-from ltgad_train.gait_stage import _gait_window, delayed, ds_warp_positions, stage_gait
+from ltgad_train.gait_stage import _gait_window, delayed, ds_warp_positions, gait_synthetic, stage_gait
 from ltgad_train.model import Bundle
 from ltgad_train.train import Data
 
@@ -109,3 +109,23 @@ def test_a_delayed_gait_graph_learns_each_step_late_and_is_read_back_in_place(tm
     cfg.gait.delay = -1
     with pytest.raises(ValueError, match=r"gait\.delay must"):
         Bundle(cfg.cnn, cfg.tracker, cfg.gait)
+
+
+def test_the_gait_stages_own_walks_take_their_own_swing_speed_and_keep_the_labels(tmp_path: Path) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_synthetic_frames, cfg.gait_synthetic_chunk, cfg.gait_stance = 400, 400, (0.65, 0.65)
+    plain = gait_synthetic(cfg)
+    cfg.gait_support_swing_speed = 1 / 3
+    late = gait_synthetic(cfg)
+    assert cfg.data.support_swing_speed == 0.0  # the CNN's walks keep theirs
+    assert len(plain) == len(late) == 1
+    np.testing.assert_array_equal(plain[0].gait, late[0].gait)  # the same labels ...
+    moved = np.abs(plain[0].centers - late[0].centers).max(1)
+    assert (moved > 0.01).mean() > 0.2  # ... the legs move differently in a good share of the frames
+
+
+def test_a_gait_stage_without_the_cnns_walks_needs_its_own(segments: list[D.Segment], tmp_path: Path) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_mix, cfg.gait_cnn_walks, cfg.gait_synthetic_frames = "synthetic=1", False, 0
+    with pytest.raises(ValueError, match="gait_synthetic_frames"):
+        stage_gait(tiny_bundle(), cfg, Data([], [], list(segments), []), tmp_path, resume=False)

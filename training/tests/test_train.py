@@ -198,9 +198,11 @@ def test_a_checkpoint_older_than_a_changed_default_rebuilds_the_networks_it_was_
     saved = to_dict(cfg)
     del saved["gait"]["velocity_lag"]  # written before the field existed (its default then: no velocities)
     del saved["cnn"]["conv2"]  # likewise (its default then: the second conv at 56 x 56)
+    del saved["gait"]["delay"], saved["gait"]["speed_window"]  # likewise (then: phases in place, no relative speeds)
     save_checkpoint(tmp_path / "old.pt", bundle, saved)
     loaded, lcfg, _ = load_checkpoint(tmp_path / "old.pt")
     assert lcfg.gait.velocity_lag == 0 and loaded.gait.past == 0
+    assert lcfg.gait.delay == 0 and lcfg.gait.speed_window == 0
     assert lcfg.cnn.conv2 == "full"  # and the weights loaded into a 56 x 56 second conv (strict state dict)
     assert from_dict(type(cfg), {"gait": {}}).gait.velocity_lag == 4  # a new run gets today's default
     assert from_dict(type(cfg), {"cnn": {}}).cnn.conv2 == "pooled"

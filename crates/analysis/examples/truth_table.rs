@@ -2,8 +2,10 @@
 //! phases, beside the simulator's settings: the table the accuracy of the shipped models is
 //! reported with (printed, not asserted: the models' error is a measurement, not a rule).
 //!
-//! `cargo run --release -p ltgad-analysis --example truth_table [MODELS_DIR]` (default
-//! `./models`; ONNX Runtime from `$ORT_DYLIB_PATH` or the runtime's search).
+//! `cargo run --release -p ltgad-analysis --example truth_table [MODELS_DIR [SWING_SPEED]]` (default
+//! `./models`; ONNX Runtime from `$ORT_DYLIB_PATH` or the runtime's search). SWING_SPEED is the walks'
+//! `gait.support_swing_speed` (default 0: double support from the feet's contacts; 1/3 puts its end
+//! where the real recordings' annotators put it).
 
 use analysis::{Decoder, Inputs, Phases, Settings};
 use walker::{simulate, Options, Span, TurnOptions};
@@ -12,6 +14,12 @@ fn main() -> anyhow::Result<()> {
     let models = std::env::args()
         .nth(1)
         .map_or_else(|| std::path::PathBuf::from("models"), Into::into);
+    let swing_speed: f64 = match std::env::args().nth(2) {
+        None => 0.0,
+        Some(v) => v.parse().map_err(|e| {
+            anyhow::anyhow!("SWING_SPEED {v:?}: expected a number in [0, 0.5]: {e}")
+        })?,
+    };
     let class_weights = analysis::decode::class_weights(&models)?;
     let settings = Settings {
         models: models.clone(),
@@ -50,6 +58,7 @@ fn main() -> anyhow::Result<()> {
         o.gait.cadence_spm = Span::fixed(cadence);
         o.gait.cadence_variation = 0.0;
         o.gait.stance_fraction = stance;
+        o.gait.support_swing_speed = swing_speed;
         o.gait.asymmetry = Span::fixed(asymmetry);
         o.heading.max_target_deg = 0.0;
         o.turns = turn.map(|angle_deg| TurnOptions {
@@ -72,7 +81,7 @@ fn main() -> anyhow::Result<()> {
         &settings,
     )?;
     println!(
-        "models {} · decoder {}",
+        "models {} · decoder {} · walks' support swing speed {swing_speed}",
         models.display(),
         settings.decoder.key()
     );
