@@ -80,7 +80,7 @@ class GaitConfig:
     # walk-relative leg velocities (needs velocity_lag; 0 = off): the same four velocities divided by the walk's own
     # mean leg speed over the last speed_window graph steps (at least SPEED_MIN m/s), as four more inputs, so that
     # "a shin moving at a third of its swing speed" reads alike for a slow and a fast walker
-    speed_window: int = 0
+    speed_window: int = 80
     # graph steps by which the phase output lags its input (0 = off): the phase of step t is read at step
     # t + delay, with that many steps of the walk after it in view (`gait.delay_steps` in model-spec.json: batch
     # tracking reads such a graph in place, and the live pipeline gives each frame its phase that many steps later)
@@ -229,27 +229,29 @@ class RunConfig:
     # where the gait stage's training windows come from: name=weight for annotated (real annotated centres),
     # tracked (real centres tracked by this run's tracker) and synthetic (simulated walks); weight 0 leaves a
     # source out (tracked=0 trains the gait stage without a trained tracker)
-    gait_mix: str = "annotated=0.45,tracked=0.35,synthetic=0.2"
+    gait_mix: str = "annotated=0.35,tracked=0.3,synthetic=0.35"
     # the tracked source also holds the same walks decoded from the CNN's grid alone (the tracker's gain at 0):
     # two grades of tracking error on every tracked walk instead of one (gait-only LOSO on the folds of the third
     # set's recipe: end to end 81.3 -> 82.0 %, from annotated centres 74.0 -> 76.7 %; within the gait seed's spread)
     gait_tracked_cnn: bool = True
     # extra simulated walks for the gait stage only (true centres and phases; 0 = only the CNN's walks), in
     # walks of gait_synthetic_chunk frames whose stance share is drawn from gait_stance (empty: data.stance_*).
-    gait_synthetic_frames: int = 0
-    gait_synthetic_chunk: int = 600
-    gait_stance: tuple[float, ...] = ()
+    # The recipe's 20 walks reach double supports of 10-56 % and 45-120 steps/min, beyond the CNN's walks' 20-50 %
+    # and 70-110, and are the gait stage's only simulated walks (gait_cnn_walks=false; gait-only LOSO, models card)
+    gait_synthetic_frames: int = 30000
+    gait_synthetic_chunk: int = 1500
+    gait_stance: tuple[float, ...] = (0.55, 0.78)
     # their mean cadence range, steps/min (data.cadence for them; empty: data.cadence)
-    gait_cadence: tuple[float, ...] = ()
+    gait_cadence: tuple[float, ...] = (45.0, 120.0)
     # the walker of those walks turns every this many seconds (data.turn_every_s for them; 0 = straight on)
     gait_turn_every_s: float = 0.0
     # the swing speed (data.support_swing_speed; < 0: the CNN's) of every simulated walk the gait stage learns from:
     # its own and the CNN's (those simulated again, same seeds); 1/3 ends each simulated double support where the
     # real recordings' annotators end it (training/scripts/ds_kinematic.py), so both teach one definition
-    gait_support_swing_speed: float = -1.0
+    gait_support_swing_speed: float = 1 / 3
     # the gait stage's simulated windows also come from the CNN's walks (data.*); false: from its own alone
     # (gait_synthetic_*), whose settings may then differ from the CNN's without mixing two definitions
-    gait_cnn_walks: bool = True
+    gait_cnn_walks: bool = False
     # weight of the double-support loss: per window, (predicted - annotated share of LDS + RDS frames)^2, the
     # predicted share from the class-unweighted probabilities (what the phase decoder reads)
     gait_ds_loss: float = 0.0
@@ -279,7 +281,8 @@ PRESETS: dict[str, tuple[str, ...]] = {
         data.synthetic_val_frames=2000 train_cnn.lr=1e-3 train_cnn.max_steps=2300 train_tracker.max_steps=2400
         train_gait.max_steps=10000 tracker_variants=4 gait_geometry=0 gait_width=1,1 gait_length=1,1
         select_cnn=mean select=mean gait_tracked_cnn=false gait.speed_window=0 gait_synthetic_frames=0
-        gait_stance= gait_cadence= gait_support_swing_speed=-1"""
+        gait_stance= gait_cadence= gait_support_swing_speed=-1 gait_cnn_walks=true
+        gait_mix=annotated=0.45,tracked=0.35,synthetic=0.2"""
     ),
     # every stage for a few steps on a few simulated walks (under a minute): checks an installation or a data
     # folder (add --set data.real=DIR), not a model to use

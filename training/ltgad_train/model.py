@@ -316,18 +316,19 @@ class GaitNet(nn.Module):
         scale = self.velocity_lag * GAIT_STEP_S * VELOCITY_SCALE
         return (now[..., :4] - then[..., :4]) * then[..., 4:5] / scale
 
-    def relative_velocities(self, seq: torch.Tensor, steps: int) -> torch.Tensor:
-        """(B, T, 4) the velocities of `velocities` divided by the mean leg speed over the last `speed_window`
-        steps (this one included; steps before the segment's start left out; at least SPEED_MIN m/s)."""
+    def relative_velocities(self, seq: torch.Tensor, steps: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """The velocities of `velocities` for the last `steps` rows (B, T, 4), and the same divided by the legs' mean
+        speed over the last `speed_window` steps (this one included; steps before the segment's start left out; at
+        least SPEED_MIN m/s). Both from one pass over the window's velocities (few graph operations per step)."""
         k = self.speed_window - 1 + steps
-        vel = self.velocities(seq, k)  # (B, K - 1 + T, 4), VELOCITY_SCALE units
+        vel = self.velocities(seq, k)  # (B, K - 1 + T, 4), VELOCITY_SCALE units; zero before the segment's start
         valid = seq[:, seq.shape[1] - k - self.velocity_lag : seq.shape[1] - self.velocity_lag, 4]  # (B, K-1+T)
-        speed = (vel[..., 0:2].norm(dim=-1) + vel[..., 2:4].norm(dim=-1)) / 2
-        sums = torch.stack([speed * valid, valid], 1)  # (B, 2, K - 1 + T)
+        speed = vel.unflatten(-1, (2, 2)).norm(dim=-1).mean(-1)  # (B, K - 1 + T): the two legs' mean speed
         kernel = torch.ones(2, 1, self.speed_window, dtype=seq.dtype, device=seq.device)
-        window = nn.functional.conv1d(sums, kernel, groups=2)  # (B, 2, T)
+        window = nn.functional.conv1d(torch.stack([speed, valid], 1), kernel, groups=2)  # (B, 2, T): window sums
         mean = (window[:, 0] / window[:, 1].clamp_min(1.0)).clamp_min(SPEED_MIN / VELOCITY_SCALE)
-        return vel[:, vel.shape[1] - steps :] / mean.unsqueeze(-1)
+        now = vel[:, vel.shape[1] - steps :]
+        return now, now / mean.unsqueeze(-1)
 
     def forward(self, centers: torch.Tensor, state: State | None = None) -> tuple[torch.Tensor, State]:
         feats = self.features(centers)
@@ -339,8 +340,10 @@ class GaitNet(nn.Module):
         seq = self.with_past(centers, past)
         steps = centers.shape[1]
         extra = [self.walk_scores(seq, steps)] if self.walk_window else []
-        extra += [self.velocities(seq, steps)] if self.velocity_lag else []
-        extra += [self.relative_velocities(seq, steps)] if self.speed_window else []
+        if self.speed_window:
+            extra += self.relative_velocities(seq, steps)
+        elif self.velocity_lag:
+            extra.append(self.velocities(seq, steps))
         y, rnn_state = _run(self.rnn, torch.cat([x, *extra], -1), None if state is None else state[:-1])
         return self.head(y), (*rnn_state, seq[:, seq.shape[1] - self.past :])
 

@@ -8,7 +8,11 @@
 # the CNN frames (not in the pretraining); gait windows with the legs' separation scaled about
 # their midpoint by 0.4-1.3 across (narrow bases) and 0.5-1.4 along the walk (short steps; gait_width,
 # gait_length), and tracked windows both from the tracker and from the CNN alone (gait_tracked_cnn); each window's
-# phases read 4 graph steps (100 ms) late, with that much of the walk after them in view (gait.delay=4); a CNN stage of
+# phases read 4 graph steps (100 ms) late, with that much of the walk after them in view (gait.delay=4); each leg's
+# velocity also divided by the walk's mean leg speed over 2 s (gait.speed_window=80); the gait stage's simulated
+# windows from 20 walks of its own (not the CNN's), double supports of 10-56 % at 45-120 steps/min, each ending where
+# the annotators end it (gait_synthetic_*, gait_support_swing_speed=1/3, gait_cnn_walks=false), 35 % of its windows
+# (gait_mix); a CNN stage of
 # 3900 steps, and the CNN and tracker stages keep their last step (select_cnn=last, select=last).
 # So RECIPE and STAGED add nothing; they stay as the place for a variant.
 # A script's first command, `source "$(dirname "$0")/recipe.sh"`, also sets strict mode and moves to the

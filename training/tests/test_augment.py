@@ -172,7 +172,7 @@ def test_relative_gait_ignores_where_the_patient_walks() -> None:
     moved = centers + torch.tensor([0.2, -0.1, 0.2, -0.1])  # the whole walk 20 cm to the left, 10 cm closer
     with torch.no_grad():
         torch.testing.assert_close(net(moved)[0], net(centers)[0])
-        absolute = GaitNet(GaitConfig(hidden=8, inputs="absolute", velocity_lag=0)).eval()
+        absolute = GaitNet(GaitConfig(hidden=8, inputs="absolute", velocity_lag=0, speed_window=0)).eval()
         assert float((absolute(moved)[0] - absolute(centers)[0]).abs().max()) > 1e-3
     np.testing.assert_allclose(net.features(torch.tensor([[1.0, 2.0, 4.0, 7.0]])).numpy(), [[3.0, 5.0]])
 

@@ -227,7 +227,7 @@ def test_walk_relative_velocities_stream_and_read_alike_at_any_speed(tmp_path: P
     faster[:, [1, 3]] = 0.6 + 2 * (walk[:, [1, 3]] - 0.6)  # the same rhythm, the legs twice as fast
 
     def relative(w: np.ndarray) -> np.ndarray:
-        return g.relative_velocities(g.with_past(torch.from_numpy(w)[None], g.past_state(1)), len(w))[0].numpy()
+        return g.relative_velocities(g.with_past(torch.from_numpy(w)[None], g.past_state(1)), len(w))[1][0].numpy()
 
     r, rf = relative(walk), relative(faster)
     np.testing.assert_array_equal(r[:4], 0)  # no earlier step yet: nothing measured
