@@ -150,6 +150,16 @@ def simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: s
     return _SIMULATED[key]
 
 
+def training_walks(cfg: DataConfig) -> list[Segment]:
+    """The simulated training walks of a run: `cfg.synthetic_frames` of normal walks (seeds cfg.seed ...), then
+    `cfg.occlusion_frames` of occlusion-heavy ones (seeds cfg.seed + 1000 ...). A new list each call: `simulate`
+    returns its cached list, which `+=` would grow fold after fold."""
+    walks = list(simulate(cfg.synthetic_frames, cfg.seed, False, cfg)) if cfg.synthetic_frames else []
+    if cfg.occlusion_frames:
+        walks += simulate(cfg.occlusion_frames, cfg.seed + 1000, True, cfg)
+    return walks
+
+
 def _simulate(frames: int, seed: int, occlusions: bool, cfg: DataConfig, which: str) -> list[Segment]:
     if cfg.user_distance and len(cfg.user_distance) != 2:
         raise ValueError(f"data.user_distance must be two distances MIN,MAX (m) or empty, got {cfg.user_distance}")

@@ -71,10 +71,7 @@ def cnn_walks(cfg: RunConfig, data: Data) -> list[D.Segment]:
         return data.syn_train
     d = copy.copy(d)
     d.support_swing_speed = cfg.gait_support_swing_speed
-    walks = list(D.simulate(d.synthetic_frames, d.seed, False, d)) if d.synthetic_frames else []
-    if d.occlusion_frames:
-        walks += D.simulate(d.occlusion_frames, d.seed + 1000, True, d)
-    return walks
+    return D.training_walks(d)
 
 
 def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, list[D.Segment]]:

@@ -40,10 +40,7 @@ def prepare(cfg: RunConfig) -> Data:
     d = cfg.data
     real = [s for segs in D.load_real(d).values() for s in segs]
     real_train, real_val = D.split_tail(real, d.val_fraction)
-    # new lists: `D.simulate` returns its cached list, which `+=` would grow fold after fold
-    syn_train = list(D.simulate(d.synthetic_frames, d.seed, False, d)) if d.synthetic_frames else []
-    if d.occlusion_frames:
-        syn_train += D.simulate(d.occlusion_frames, d.seed + 1000, True, d)
+    syn_train = D.training_walks(d)
     syn_val = []
     if d.synthetic_val_frames:
         half = d.synthetic_val_frames // 2

@@ -235,7 +235,7 @@ def test_walk_relative_velocities_stream_and_read_alike_at_any_speed(tmp_path: P
     assert np.abs(r[30:, 1]).max() > 1.0  # and not a constant
     v = g.velocities(g.with_past(torch.from_numpy(walk)[None], g.past_state(1)), len(walk))[0].numpy()
     speed = (np.linalg.norm(v[5:25, 0:2], axis=1) + np.linalg.norm(v[5:25, 2:4], axis=1)) / 2  # steps 5-24
-    np.testing.assert_allclose(r[24], v[24] / speed.mean(), rtol=1e-4)  # step 24's window: steps 5-24 (4 is 0)
+    np.testing.assert_allclose(r[24], v[24] / speed.mean(), rtol=1e-4)  # step 24's window: its 20 steps 5-24
     still = np.tile(walk[:1], (40, 1))  # a patient standing still: divided by the floor, not by zero
     assert np.isfinite(relative(still)).all() and not relative(still).any()
     spec = export(bundle, to_dict(cfg), tmp_path)

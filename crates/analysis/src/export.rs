@@ -5,11 +5,11 @@
 //! Points are the scans' walker-frame points inside the raster box (as in the shared LTGAD
 //! recordings); `centers.csv` holds the predicted centres, each prediction on the frame of its
 //! scan (0 where there is no prediction or no estimate), `gait_states.csv` the predicted phases,
-//! `period.txt` the sensor's scan period, and `valid.txt`/`gait_valid.txt` one segment per run of scans between discontinuities (a recorded
-//! discontinuity or reconnect, or a sensor clock that does not advance). Without predictions,
-//! `centers.csv` is all zeros (unlabelled) and there are no gait files. The folder is written
-//! beside its final place and its files moved in once all are complete; other files in the
-//! folder stay.
+//! `period.txt` the sensor's scan period, and `valid.txt`/`gait_valid.txt` one segment per run of
+//! scans between discontinuities (a recorded discontinuity or reconnect, or a sensor clock that
+//! does not advance). Without predictions, `centers.csv` is all zeros (unlabelled) and there are
+//! no gait files. The folder is written beside its final place and its files moved in once all
+//! are complete; other files in the folder stay.
 
 use crate::output;
 use anyhow::{Context, Result};

@@ -2,8 +2,8 @@
 //! the outputs, the status line and the log. The rules: a lost scan carries the state over, a
 //! real discontinuity resets it ([`crate::continuity`]; a lost link ends the segment at once, so
 //! its last frames, which wait for the scans after them, go out then and not at the reconnect);
-//! gait is analysed only while a user is in view ([`crate::presence`]); a sensor that cannot be reached is waited for, with the reason on
-//! the status line and in the log ([`crate::reach`]).
+//! gait is analysed only while a user is in view ([`crate::presence`]); a sensor that cannot be
+//! reached is waited for, with the reason on the status line and in the log ([`crate::reach`]).
 
 use crate::continuity::{Continuity, Reset};
 use crate::outputs::Outputs;

@@ -154,12 +154,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
                 if geometry.is_some() {
                     // The sensor record is written at every connect: this one is a reconnect.
-                    // The live run ended the segment when the link was lost, before its presence
-                    // rule restarted: its last frames go out here, judged as it judged them.
-                    let frames = pipeline.reset()?;
-                    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
-                    continuity.link_lost();
-                    presence.reset();
+                    reconnect(
+                        &mut pipeline,
+                        &mut continuity,
+                        &mut presence,
+                        &mut outputs,
+                        &mut replay,
+                        &mut text,
+                    )?;
                 }
                 geometry = Some((ScanGeometry::from(&parameters), parameters.scan_period_ms()));
                 let info = metadata::parse_info(&fields);
@@ -168,10 +170,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             Entry::Diagnostics(d) => {
                 if d.event == DiagnosticEvent::Reconnected {
-                    let frames = pipeline.reset()?;
-                    emit(frames, &mut presence, &mut outputs, &mut replay, &mut text)?;
-                    continuity.link_lost();
-                    presence.reset();
+                    reconnect(
+                        &mut pipeline,
+                        &mut continuity,
+                        &mut presence,
+                        &mut outputs,
+                        &mut replay,
+                        &mut text,
+                    )?;
                 }
                 if let Some(v) = outputs.view.as_mut() {
                     v.diagnostics(&d);
@@ -289,6 +295,24 @@ struct Text {
     counters: scip::Counters,
     /// When the next line is due, in the recording's receive time.
     next_ns: u64,
+}
+
+/// A recorded reconnect, replayed as the live run handled it: the live run ended the segment when
+/// the link was lost, before its presence rule restarted, so the segment's last frames go out
+/// here, judged as it judged them; then the continuity and presence rules restart.
+fn reconnect(
+    pipeline: &mut Pipeline,
+    continuity: &mut Continuity,
+    presence: &mut Presence,
+    outputs: &mut Outputs,
+    replay: &mut Replay,
+    text: &mut Option<Text>,
+) -> anyhow::Result<()> {
+    let frames = pipeline.reset()?;
+    emit(frames, presence, outputs, replay, text)?;
+    continuity.link_lost();
+    presence.reset();
+    Ok(())
 }
 
 /// Sends frames made final to the presence rule, the outputs, the status line and the comparison
