@@ -227,8 +227,9 @@ class RunConfig:
     gait_width: tuple[float, ...] = (0.4, 1.3)
     gait_length: tuple[float, ...] = (0.5, 1.4)
     # where the gait stage's training windows come from: name=weight for annotated (real annotated centres),
-    # tracked (real centres tracked by this run's tracker) and synthetic (simulated walks); weight 0 leaves a
-    # source out (tracked=0 trains the gait stage without a trained tracker)
+    # tracked (real centres tracked by this run's tracker), synthetic (simulated walks' true centres) and
+    # synthetic_tracked (the same simulated walks tracked by this run's CNN and tracker); weight 0 leaves a source
+    # out (tracked=0 and synthetic_tracked=0 train the gait stage without a trained tracker)
     gait_mix: str = "annotated=0.35,tracked=0.3,synthetic=0.35"
     # the tracked source also holds the same walks decoded from the CNN's grid alone (the tracker's gain at 0):
     # two grades of tracking error on every tracked walk instead of one (gait-only LOSO on the folds of the third
@@ -243,6 +244,10 @@ class RunConfig:
     gait_stance: tuple[float, ...] = (0.55, 0.78)
     # their mean cadence range, steps/min (data.cadence for them; empty: data.cadence)
     gait_cadence: tuple[float, ...] = (45.0, 120.0)
+    # CADENCES,STANCES: those walks laid over a grid of that many equal cells of gait_cadence x gait_stance, walk k
+    # drawn within cell k mod (CADENCES * STANCES), so that every corner (slow with a short double support, ...) has
+    # its walks; empty: every walk drawn from the whole ranges
+    gait_strata: tuple[int, ...] = ()
     # the walker of those walks turns every this many seconds (data.turn_every_s for them; 0 = straight on)
     gait_turn_every_s: float = 0.0
     # the swing speed (data.support_swing_speed; < 0: the CNN's) of every simulated walk the gait stage learns from:

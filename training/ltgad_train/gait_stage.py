@@ -22,7 +22,7 @@ if typing.TYPE_CHECKING:
     from .train import Data
 
 
-GAIT_SOURCES = ("annotated", "tracked", "synthetic")
+GAIT_SOURCES = ("annotated", "tracked", "synthetic", "synthetic_tracked")
 
 
 def gait_mix(text: str) -> dict[str, float]:
@@ -57,7 +57,35 @@ def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
         d.turn_every_s = cfg.gait_turn_every_s
     if cfg.gait_support_swing_speed >= 0:
         d.support_swing_speed = cfg.gait_support_swing_speed
-    return D.simulate(cfg.gait_synthetic_frames, cfg.data.seed + 20_000, False, d, "gait")
+    seed = cfg.data.seed + 20_000
+    if not cfg.gait_strata:
+        return D.simulate(cfg.gait_synthetic_frames, seed, False, d, "gait")
+    cells = strata_cells(cfg.gait_strata, (d.stance_min, d.stance_max), d.cadence)
+    out: list[D.Segment] = []
+    frames, k = cfg.gait_synthetic_frames, 0
+    while frames > 0:  # walk k: the seed it has without strata, its settings drawn within its cell
+        w = copy.copy(d)
+        (w.stance_min, w.stance_max), w.cadence = cells[k % len(cells)]
+        out += D.simulate(min(frames, d.synthetic_chunk), seed + k, False, w, "gait")
+        frames -= d.synthetic_chunk
+        k += 1
+    return out
+
+
+def strata_cells(
+    strata: tuple[int, ...], stance: tuple[float, float], cadence: tuple[float, ...]
+) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """`gait_strata`'s cells: (stance range, cadence range) of each, cadence-major."""
+    if len(strata) != 2 or min(strata) < 1 or any(n != int(n) for n in strata) or len(cadence) != 2:
+        raise ValueError(
+            f"gait_strata: expected CADENCES,STANCES (two counts >= 1) with a cadence range, got {strata} "
+            f"(cadence {cadence})"
+        )
+
+    def edges(lo: float, hi: float, n: int) -> list[tuple[float, float]]:
+        return [(lo + (hi - lo) * i / n, lo + (hi - lo) * (i + 1) / n) for i in range(n)]
+
+    return [(s, c) for c in edges(*cadence, int(strata[0])) for s in edges(*stance, int(strata[1]))]
 
 
 def cnn_walks(cfg: RunConfig, data: Data) -> list[D.Segment]:
@@ -91,6 +119,7 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
         return {tag: decode(g).astype(np.float32) for tag, g in out.items()}
 
     def tracked(segs: list[D.Segment], mirror: bool) -> list[D.Segment]:
+        """`segs` through the run's CNN and tracker (with `mirror`, their mirrored copies too), labels kept."""
         with_cnn = mirror and cfg.gait_tracked_cnn  # training windows only; validation stays the tracker's
         res = []
         if mirror and data.real_cache:  # reuse the tracker stage's CNN outputs (original and mirror)
@@ -107,7 +136,7 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
             for v in variants:
                 for tag, pred in centres(torch.from_numpy(cnn.track(v.points)), with_cnn).items():
                     res.append(
-                        D.Segment(f"{v.name}#{tag}", v.points, pred, v.gait, v.labelled, None, False, v.period_ms)
+                        D.Segment(f"{v.name}#{tag}", v.points, pred, v.gait, v.labelled, None, v.synthetic, v.period_ms)
                     )
         return res
 
@@ -115,10 +144,14 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
     if mix["synthetic"] > 0 and not cfg.gait_cnn_walks and cfg.gait_synthetic_frames <= 0:
         raise ValueError("gait_cnn_walks=false leaves the synthetic gait source empty: set gait_synthetic_frames > 0")
     synthetic = [s for s in [*cnn_walks(cfg, data), *gait_synthetic(cfg)] if (s.gait > 0).any()]
+    if mix["synthetic_tracked"] > 0 and not synthetic:
+        raise ValueError("gait_mix: synthetic_tracked needs simulated walks (gait_synthetic_frames or gait_cnn_walks)")
     return {
         "annotated": ann_train if mix["annotated"] > 0 else [],
         "tracked": tracked(data.real_train, True) if with_tracked else [],
         "synthetic": synthetic if mix["synthetic"] > 0 else [],
+        # the same walks as the run's own CNN and tracker see them: exact phases with the tracking's errors
+        "synthetic_tracked": tracked(synthetic, False) if mix["synthetic_tracked"] > 0 else [],
         "val_annotated": ann_val,
         "val_tracked": tracked(data.real_val, False) if with_tracked else [],
     }
@@ -206,7 +239,7 @@ def delayed(labels: np.ndarray, delay: int) -> np.ndarray:
 def stage_gait(bundle: Bundle, cfg: RunConfig, data: Data, out: Path, resume: bool) -> dict:
     """Train the gait model on windows of annotated, tracked and synthetic centre sequences."""
     seqs = _gait_sequences(bundle, cfg, data)
-    train_keys = [k for k in ("annotated", "tracked", "synthetic") if seqs[k]]
+    train_keys = [k for k in GAIT_SOURCES if seqs[k]]
     if not train_keys:
         raise ValueError("no gait-labelled sequences to train on")
     mix = gait_mix(cfg.gait_mix)

@@ -15,7 +15,7 @@ from ltgad_train import data as D
 from ltgad_train.config import to_dict
 from ltgad_train.evaluate import OnnxRunner, TorchRunner
 from ltgad_train.export import export
-from ltgad_train.gait_stage import _gait_window, delayed, ds_warp_positions, gait_synthetic, stage_gait
+from ltgad_train.gait_stage import _gait_sequences, _gait_window, delayed, ds_warp_positions, gait_synthetic, stage_gait
 from ltgad_train.model import Bundle
 from ltgad_train.train import Data
 
@@ -129,3 +129,45 @@ def test_a_gait_stage_without_the_cnns_walks_needs_its_own(segments: list[D.Segm
     cfg.gait_mix, cfg.gait_cnn_walks, cfg.gait_synthetic_frames = "synthetic=1", False, 0
     with pytest.raises(ValueError, match="gait_synthetic_frames"):
         stage_gait(tiny_bundle(), cfg, Data([], [], list(segments), []), tmp_path, resume=False)
+
+
+def test_strata_lay_the_gait_stages_walks_over_every_cell_of_cadence_and_stance(tmp_path: Path) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_synthetic_frames, cfg.gait_synthetic_chunk = 4 * 480, 480
+    cfg.gait_stance, cfg.gait_cadence, cfg.gait_strata = (0.55, 0.75), (50.0, 110.0), (2, 2)
+    walks = gait_synthetic(cfg)
+    assert len(walks) == 4
+
+    def measured(seg: D.Segment) -> tuple[float, float]:
+        """(steps/min, double-support share) from the walk's labels: a step begins at each double support."""
+        codes = seg.gait[seg.gait > 0]
+        onsets = np.flatnonzero(np.isin(codes[1:], (1, 3)) & ~np.isin(codes[:-1], (1, 3)))
+        minutes = (onsets[-1] - onsets[0]) * seg.period_ms / 60_000
+        return (len(onsets) - 1) / minutes, float(np.isin(codes, (1, 3)).mean())
+
+    # cadence-major cells: walks 0 and 1 at 50-80 steps/min, 2 and 3 at 80-110; 0 and 2 with a stance share of
+    # 0.55-0.65 (double support 10-30 %), 1 and 3 of 0.65-0.75 (30-50 %); measured from 480 frames, within 4 steps/min
+    # and 3 points (the walks' own cadence varies a little)
+    cells = [((50, 80), (0.10, 0.30)), ((50, 80), (0.30, 0.50)), ((80, 110), (0.10, 0.30)), ((80, 110), (0.30, 0.50))]
+    for k, (walk, ((c_lo, c_hi), (d_lo, d_hi))) in enumerate(zip(walks, cells, strict=True)):
+        cadence, ds = measured(walk)
+        assert c_lo - 4 <= cadence <= c_hi + 4 and d_lo - 0.03 <= ds <= d_hi + 0.03, (k, cadence, ds)
+    cfg.gait_strata = (2, 0)
+    with pytest.raises(ValueError, match="gait_strata: expected CADENCES,STANCES"):
+        gait_synthetic(cfg)
+
+
+def test_the_tracked_simulated_source_is_the_same_walks_through_the_runs_cnn_and_tracker(tmp_path: Path) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_synthetic_frames, cfg.gait_synthetic_chunk = 300, 300
+    cfg.gait_mix = "synthetic=0.5,synthetic_tracked=0.5"
+    seqs = _gait_sequences(tiny_bundle(), cfg, Data([], [], [], []))
+    (true,), (tracked,) = seqs["synthetic"], seqs["synthetic_tracked"]
+    assert tracked.name == f"{true.name}#tracked" and tracked.synthetic
+    np.testing.assert_array_equal(tracked.gait, true.gait)  # the exact phases ...
+    np.testing.assert_array_equal(tracked.points, true.points)
+    assert np.abs(tracked.centers - true.centers).max() > 0.05  # ... with the (untrained) tracker's centres
+    cfg.gait_synthetic_frames = 0
+    cfg.gait_mix = "annotated=0.5,synthetic_tracked=0.5"
+    with pytest.raises(ValueError, match="synthetic_tracked needs simulated walks"):
+        _gait_sequences(tiny_bundle(), cfg, Data([], [], [], []))
