@@ -42,7 +42,8 @@ def gait_mix(text: str) -> dict[str, float]:
 
 
 def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
-    """The gait stage's own simulated walks (`gait_synthetic_frames`; seeds data.seed + 20000 ...)."""
+    """The gait stage's own simulated walks (`gait_synthetic_frames`; seeds data.seed + 20000 ...), each drawn from
+    the whole `gait_stance` and `gait_cadence` ranges or, with `gait_strata`, within its own cell of them."""
     if cfg.gait_synthetic_frames <= 0:
         return []
     d = copy.copy(cfg.data)
