@@ -316,7 +316,13 @@ def test_gait_width_and_length_ranges_reach_narrow_bases_and_short_steps() -> No
 
 
 def test_gait_mix_names_sources_and_refuses_unknown_ones() -> None:
-    assert gait_mix("annotated=0.6,synthetic=0.4") == {"annotated": 0.6, "tracked": 0.0, "synthetic": 0.4}
+    assert gait_mix("annotated=0.6,synthetic=0.4") == {
+        "annotated": 0.6,
+        "tracked": 0.0,
+        "synthetic": 0.4,
+        "synthetic_tracked": 0.0,
+    }
+    assert gait_mix("synthetic_tracked=1")["synthetic_tracked"] == 1.0
     for bad in ("annotated=0.5,walks=0.5", "annotated=x", "annotated=0,tracked=0", "tracked=-1,annotated=1"):
         with pytest.raises(ValueError, match="gait_mix"):
             gait_mix(bad)
