@@ -148,37 +148,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 break;
             }
         };
+        // A reconnect: a diagnostics event says so, or a sensor record after the first (it is
+        // written at every connect).
+        let reconnected = match &entry {
+            Entry::Metadata { name, .. } => name == metadata::SENSOR && geometry.is_some(),
+            Entry::Diagnostics(d) => d.event == DiagnosticEvent::Reconnected,
+            _ => false,
+        };
+        if reconnected {
+            reconnect(
+                &mut pipeline,
+                &mut continuity,
+                &mut presence,
+                &mut outputs,
+                &mut replay,
+                &mut text,
+            )?;
+        }
         match entry {
             Entry::Metadata { name, fields } if name == metadata::SENSOR => {
                 let parameters = metadata::parse_parameters(&fields)
                     .map_err(|e| anyhow::anyhow!("{}: sensor record: {e}", args.file.display()))?;
-                if geometry.is_some() {
-                    // The sensor record is written at every connect: this one is a reconnect.
-                    reconnect(
-                        &mut pipeline,
-                        &mut continuity,
-                        &mut presence,
-                        &mut outputs,
-                        &mut replay,
-                        &mut text,
-                    )?;
-                }
                 geometry = Some((ScanGeometry::from(&parameters), parameters.scan_period_ms()));
                 let info = metadata::parse_info(&fields);
                 let version = metadata::parse_version(&fields);
                 outputs.sensor(&parameters, &version, info.as_ref())?;
             }
             Entry::Diagnostics(d) => {
-                if d.event == DiagnosticEvent::Reconnected {
-                    reconnect(
-                        &mut pipeline,
-                        &mut continuity,
-                        &mut presence,
-                        &mut outputs,
-                        &mut replay,
-                        &mut text,
-                    )?;
-                }
                 if let Some(v) = outputs.view.as_mut() {
                     v.diagnostics(&d);
                 }
