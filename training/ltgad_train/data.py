@@ -41,8 +41,7 @@ class Segment:
 
     def slice(self, start: int, end: int, suffix: str = "") -> Segment:
         """Frames [start, end) as a new segment."""
-        first = int(self.name.rsplit(":", 1)[1].split("-")[0]) if ":" in self.name else 0
-        base = self.name.rsplit(":", 1)[0]
+        base, first, _ = frame_span(self)
         return Segment(
             f"{base}{suffix}:{first + start}-{first + end - 1}",
             self.points[start:end],
@@ -53,6 +52,19 @@ class Segment:
             self.synthetic,
             self.period_ms,
         )
+
+
+def frame_span(seg: Segment) -> tuple[str, int, int]:
+    """(recording, first frame, last frame) of a segment named ``<recording>:<first>-<last>``; a name without
+    a span is the whole of ``name`` from frame 0."""
+    base, sep, span = seg.name.rpartition(":")
+    if not sep:
+        return seg.name, 0, len(seg) - 1
+    first, _, last = span.partition("-")
+    try:
+        return base, int(first), int(last)
+    except ValueError:
+        raise ValueError(f"segment {seg.name!r}: expected <recording>:<first>-<last> frame numbers") from None
 
 
 DOUBLE_SUPPORT_CLASSES = (0, 2)  # class indices of LDS and RDS (`gait_classes`)

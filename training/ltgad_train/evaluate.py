@@ -235,17 +235,40 @@ def gait_of(results: list[SegmentResult]) -> dict[str, float | int]:
     return gait_summary(np.concatenate(pred or [np.zeros(0)]), np.concatenate(true or [np.zeros(0)]))
 
 
-def gait_annotated(runner: Runner, segments: list[D.Segment]) -> tuple[dict[str, float | int], list[np.ndarray]]:
-    """Gait summary from annotated centres over gait segments, plus the per-segment logits (T, 4)."""
+def gait_annotated(
+    runner: Runner, segments: list[D.Segment], within: list[np.ndarray] | None = None
+) -> tuple[dict[str, float | int], list[np.ndarray]]:
+    """Gait summary from annotated centres over gait segments, plus the per-segment logits (T, 4).
+
+    The graph always runs over whole gait segments; `within` (one (T,) bool mask per segment) keeps only those
+    frames in the summary, such as the frames inside tracking segments (`tracked_frames`)."""
     preds, true, per = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)], []
-    for seg in segments:
+    for i, seg in enumerate(segments):
         lg = runner.gait(seg.centers, seg.period_ms) if len(seg) else np.zeros((0, 4), np.float32)
         p = lg.argmax(-1)
         per.append(lg)
-        m = seg.gait > 0
+        m = (seg.gait > 0) & (True if within is None else within[i])
         preds.append(p[m])
         true.append(D.gait_classes(seg.gait[m]))
     return gait_summary(np.concatenate(preds), np.concatenate(true)), per
+
+
+def tracked_frames(gait_segments: list[D.Segment], tracking: list[D.Segment]) -> list[np.ndarray]:
+    """Per gait segment, which of its frames lie inside one of the same recording's `tracking` segments: the
+    frames end to end gait is scored on (frames outside have no usable laser points)."""
+    spans: dict[str, list[tuple[int, int]]] = {}
+    for seg in tracking:
+        rec, first, last = D.frame_span(seg)
+        spans.setdefault(rec, []).append((first, last))
+    out = []
+    for seg in gait_segments:
+        rec, first, _ = D.frame_span(seg)
+        frames = np.arange(first, first + len(seg))
+        mask = np.zeros(len(seg), bool)
+        for a, b in spans.get(rec, []):
+            mask |= (frames >= a) & (frames <= b)
+        out.append(mask)
+    return out
 
 
 def double_support(
@@ -301,9 +324,11 @@ def evaluate(
 ) -> tuple[dict, dict[str, list[SegmentResult]]]:
     """Metrics over all recordings (and per recording); also returns the raw results for plots.
 
+    Gait from annotated centres is read over every gait-labelled frame (`gait_from_annotations`) and over the
+    frames inside tracking segments only (`gait_from_annotations_tracked`, the frames end to end gait counts).
     `class_weights` (the gait stage's, from its checkpoint or spec) adds double-support shares read with the
     weights undone."""
-    all_track, all_gait_segs, raw = [], [], {}
+    all_track, all_gait_segs, all_within, raw = [], [], [], {}
     report: dict = {}
     per: dict = {}
     for name, tracking, gait_segs in recordings:
@@ -311,16 +336,20 @@ def evaluate(
         raw[name] = res
         all_track.extend(res)
         all_gait_segs.extend(gait_segs)
+        within = tracked_frames(gait_segs, tracking)
+        all_within.extend(within)
         if per_recording:
             per[name] = {
                 "tracking": tracking_of(res),
                 "gait": gait_of(res),
                 "gait_from_annotations": gait_annotated(runner, gait_segs)[0],
+                "gait_from_annotations_tracked": gait_annotated(runner, gait_segs, within)[0],
                 "double_support": _double_support_of(runner, res, gait_segs, class_weights),
             }
     report["tracking"] = tracking_of(all_track)
     report["gait"] = gait_of(all_track)
     report["gait_from_annotations"] = gait_annotated(runner, all_gait_segs)[0]
+    report["gait_from_annotations_tracked"] = gait_annotated(runner, all_gait_segs, all_within)[0]
     report["double_support"] = _double_support_of(runner, all_track, all_gait_segs, class_weights)
     if any(r.segment.hidden is not None for r in all_track):
         report["tracking_occluded"], report["tracking_hidden_leg"] = occluded_of(all_track)

@@ -30,6 +30,8 @@ from .train import run
 
 TRACK_KEYS = ("mean_cm", "median_cm", "p95_cm", "max_cm", "swap_rate")
 GAIT_KEYS = ("accuracy", "precision", "recall", "f1")
+# gait from annotated centres: over every gait-labelled frame, and over the frames inside tracking segments only
+ANNOTATED = ("gait_from_annotations", "gait_from_annotations_tracked")
 
 
 def _mean(values: list[float]) -> float:
@@ -40,7 +42,9 @@ def _mean(values: list[float]) -> float:
 def summarise(results: dict[str, dict]) -> dict:
     """Mean over folds of every metric (folds without gait labels are left out of the gait means)."""
     mean: dict[str, dict[str, float]] = {}
-    for section, keys in (("tracking", TRACK_KEYS), ("gait", GAIT_KEYS), ("gait_from_annotations", GAIT_KEYS)):
+    for section, keys in (("tracking", TRACK_KEYS), ("gait", GAIT_KEYS), *((s, GAIT_KEYS) for s in ANNOTATED)):
+        if not all(section in r for r in results.values()):
+            continue  # a fold written before the section existed (`--resume`): no mean rather than a partial one
         mean[section] = {k: _mean([r[section][k] for r in results.values() if r[section]["frames"]]) for k in keys}
         mean[section]["frames"] = int(sum(r[section]["frames"] for r in results.values()))
     return mean
@@ -51,6 +55,8 @@ def markdown(results: dict[str, dict], mean: dict) -> str:
     names = list(results)
 
     def row(label: str, section: str, key: str, scale: float, fmt: str) -> str:
+        if section not in mean:
+            return ""
         cells = []
         for n in names:
             r = results[n][section]
@@ -71,8 +77,10 @@ def markdown(results: dict[str, dict], mean: dict) -> str:
         row("gait F1 (%)", "gait", "f1", 100, ".1f"),
         row("gait from annotations acc. (%)", "gait_from_annotations", "accuracy", 100, ".1f"),
         row("gait from annotations F1 (%)", "gait_from_annotations", "f1", 100, ".1f"),
+        row("gait from annotations, tracked frames acc. (%)", "gait_from_annotations_tracked", "accuracy", 100, ".1f"),
+        row("gait from annotations, tracked frames F1 (%)", "gait_from_annotations_tracked", "f1", 100, ".1f"),
     ]
-    return "\n".join(lines) + "\n"
+    return "\n".join(line for line in lines if line) + "\n"
 
 
 DS_TARGET_PP = 3.0  # double support within 3 percentage points of the annotated share

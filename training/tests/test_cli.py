@@ -19,6 +19,9 @@ GAIT = {"accuracy", "precision", "recall", "f1", "frames"}
 def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("data") / "sim_walk"
     ltgad.write_recording(str(path), ltgad.simulate(120, seed=5))
+    # two tracking segments with a gap of 20 frames inside the one gait segment: frames the gait labels cover
+    # but the laser does not (as on real recordings)
+    (path / "valid.txt").write_text("0 59\n80 119\n")
     return path
 
 
@@ -48,17 +51,26 @@ def _independent_reference(models: Path, recording: Path) -> dict[str, float]:
         inside = ((xs > box[0]) & (xs < box[1]) & (ys > box[2]) & (ys < box[3])).all(1)
         errors.append(np.hypot(*(np.asarray(pred) - true).reshape(-1, 2, 2).transpose(2, 0, 1))[inside])
     codes = np.asarray(rec.gait)
+    in_track = np.zeros(len(codes), bool)
+    for start, end in rec.segments:
+        in_track[start : end + 1] = True
+    tracked_hits = tracked_frames = 0
     for start, end in rec.gait_segments:
         c = centers[start : end + 1].astype(np.float32)
         logits = gait.run(["logits"], {"centers": c, **zeros("gait")})[0]
         labelled = codes[start : end + 1] > 0
-        hits += int((logits.argmax(1)[labelled] == codes[start : end + 1][labelled] - 1).sum())
+        right = logits.argmax(1) == codes[start : end + 1].astype(np.int64) - 1
+        hits += int(right[labelled].sum())
         frames += int(labelled.sum())
+        tracked = labelled & in_track[start : end + 1]
+        tracked_hits += int(right[tracked].sum())
+        tracked_frames += int(tracked.sum())
         ds_true += int(np.isin(codes[start : end + 1][labelled], (1, 3)).sum())  # file codes of LDS, RDS
         ds_pred += int(np.isin(logits.argmax(1)[labelled], (0, 2)).sum())
     e = np.concatenate(errors) * 100
     return {"mean_cm": e.mean(), "max_cm": e.max(), "frames": len(e), "accuracy": hits / frames, "gait_frames": frames,
-            "ds_true": ds_true / frames, "ds_pred": ds_pred / frames}  # fmt: skip
+            "ds_true": ds_true / frames, "ds_pred": ds_pred / frames,
+            "tracked_accuracy": tracked_hits / tracked_frames, "tracked_gait_frames": tracked_frames}  # fmt: skip
 
 
 def test_evaluate_json_matches_an_independent_computation(
@@ -67,15 +79,21 @@ def test_evaluate_json_matches_an_independent_computation(
     _, models = exported
     assert main(["evaluate", "--data", str(recording), "--models", str(models), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert set(report) == {"tracking", "gait", "gait_from_annotations", "double_support"}
+    sections = {"tracking", "gait", "gait_from_annotations", "gait_from_annotations_tracked", "double_support"}
+    assert set(report) == sections
     assert set(report["tracking"]) == TRACK
     assert set(report["gait"]) == GAIT and set(report["gait_from_annotations"]) == GAIT
+    assert set(report["gait_from_annotations_tracked"]) == GAIT
     ref = _independent_reference(models, recording)
     assert report["tracking"]["frames"] == ref["frames"]
     assert report["tracking"]["mean_cm"] == pytest.approx(ref["mean_cm"], abs=1e-4)
     assert report["tracking"]["max_cm"] == pytest.approx(ref["max_cm"], abs=1e-4)
     assert report["gait_from_annotations"]["frames"] == ref["gait_frames"]
     assert report["gait_from_annotations"]["accuracy"] == pytest.approx(ref["accuracy"], abs=1e-9)
+    # the same graph outputs, scored on the frames inside tracking segments only (the gap's 20 frames left out)
+    assert ref["tracked_gait_frames"] == ref["gait_frames"] - 20
+    assert report["gait_from_annotations_tracked"]["frames"] == ref["tracked_gait_frames"]
+    assert report["gait_from_annotations_tracked"]["accuracy"] == pytest.approx(ref["tracked_accuracy"], abs=1e-9)
     ds = report["double_support"]["from_annotations"]
     assert ds["frames"] == ref["gait_frames"]
     assert 0 < ref["ds_true"] < 1, "the walk must have double support and single support"
