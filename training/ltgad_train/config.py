@@ -235,6 +235,10 @@ class RunConfig:
     # two grades of tracking error on every tracked walk instead of one (gait-only LOSO on the folds of the third
     # set's recipe: end to end 81.3 -> 82.0 %, from annotated centres 74.0 -> 76.7 %; within the gait seed's spread)
     gait_tracked_cnn: bool = True
+    # copies of each training recording in the tracked source: 2 = the recording and its mirror image; more adds
+    # augmented copies (`data.augmented_segment` variants >= 2: random mirror, one whole-box shift, rotation, scale,
+    # dropout), the same walks as the run's CNN and tracker see them elsewhere in the box
+    gait_tracked_variants: int = 2
     # extra simulated walks for the gait stage only (true centres and phases; 0 = only the CNN's walks), in
     # walks of gait_synthetic_chunk frames whose stance share is drawn from gait_stance (empty: data.stance_*).
     # The recipe's 20 walks reach double supports of 10-56 % and 45-120 steps/min, beyond the CNN's walks' 20-50 %

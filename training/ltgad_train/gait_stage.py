@@ -73,6 +73,14 @@ def gait_synthetic(cfg: RunConfig) -> list[D.Segment]:
     return out
 
 
+def tracked_variants(cfg: RunConfig) -> int:
+    """`gait_tracked_variants`, checked: a whole number of copies, at least 1."""
+    n = cfg.gait_tracked_variants
+    if n != int(n) or n < 1:
+        raise ValueError(f"gait_tracked_variants: expected a whole number of copies >= 1, got {n}")
+    return int(n)
+
+
 def strata_cells(
     strata: tuple[int, ...], stance: tuple[float, float], cadence: tuple[float, ...]
 ) -> list[tuple[tuple[float, float], tuple[float, float]]]:
@@ -120,20 +128,25 @@ def _gait_sequences(bundle: Bundle, cfg: RunConfig, data: Data) -> dict[str, lis
         return {tag: decode(g).astype(np.float32) for tag, g in out.items()}
 
     def tracked(segs: list[D.Segment], mirror: bool) -> list[D.Segment]:
-        """`segs` through the run's CNN and tracker (with `mirror`, their mirrored copies too), labels kept."""
+        """`segs` through the run's CNN and tracker, labels kept; with `mirror` (training windows), their
+        `gait_tracked_variants` copies (the mirror image, then augmented copies)."""
         with_cnn = mirror and cfg.gait_tracked_cnn  # training windows only; validation stays the tracker's
+        wanted = range(tracked_variants(cfg) if mirror else 1)
         res = []
-        if mirror and data.real_cache:  # reuse the tracker stage's CNN outputs (original and mirror)
-            for c in data.real_cache:
-                if c.variant <= 1 and c.gait is not None and (c.gait > 0).any():
-                    for tag, pred in centres(c.feats, with_cnn).items():
-                        res.append(D.Segment(f"cached#v{c.variant}:0-{len(pred) - 1}#{tag}", np.zeros((len(pred), 1, 2),
-                                   np.float32), pred, c.gait, c.mask.numpy(), None, False))  # fmt: skip
-            return res
-        for s in segs:
+        cached = {c.variant for c in data.real_cache} if mirror and data.real_cache else set()
+        for c in data.real_cache if cached else []:  # reuse the tracker stage's CNN outputs of the same copies
+            if c.variant in wanted and c.gait is not None and (c.gait > 0).any():
+                for tag, pred in centres(c.feats, with_cnn).items():
+                    res.append(D.Segment(f"cached#v{c.variant}:0-{len(pred) - 1}#{tag}", np.zeros((len(pred), 1, 2),
+                               np.float32), pred, c.gait, c.mask.numpy(), None, False))  # fmt: skip
+        for i, s in enumerate(segs):
             if not (s.gait > 0).any():
                 continue
-            variants = [s, D.augmented_segment(s, 1, np.random.default_rng(0), cfg.data)] if mirror else [s]
+            variants = [
+                s if k == 0 else D.augmented_segment(s, k, np.random.default_rng(0 if k == 1 else (k, i)), cfg.data)
+                for k in wanted
+                if k not in cached
+            ]
             for v in variants:
                 for tag, pred in centres(torch.from_numpy(cnn.track(v.points)), with_cnn).items():
                     res.append(

@@ -171,3 +171,31 @@ def test_the_tracked_simulated_source_is_the_same_walks_through_the_runs_cnn_and
     cfg.gait_mix = "annotated=0.5,synthetic_tracked=0.5"
     with pytest.raises(ValueError, match="synthetic_tracked needs simulated walks"):
         _gait_sequences(tiny_bundle(), cfg, Data([], [], [], []))
+
+
+def test_augmented_copies_join_the_tracked_source_after_the_recording_and_its_mirror(
+    segments: list[D.Segment], tmp_path: Path
+) -> None:
+    cfg = tiny_config(str(tmp_path))
+    cfg.gait_mix, cfg.gait_tracked_cnn = "annotated=0.5,tracked=0.5", False
+    data = Data(segments, [], [], [])
+    two = _gait_sequences(tiny_bundle(), cfg, data)["tracked"]
+    cfg.gait_tracked_variants = 4
+    four = _gait_sequences(tiny_bundle(), cfg, data)["tracked"]
+    assert [s.name.split("#")[1] for s in two] == ["tracked", "v1", "tracked", "v1"]
+    assert len(four) == 2 * len(two)
+    for a, b in zip(two, [s for s in four if "#v2" not in s.name and "#v3" not in s.name], strict=True):
+        assert a.name == b.name  # the recording and its mirror as before ...
+        np.testing.assert_array_equal(a.centers, b.centers)
+    for seg in segments:
+        copies = {s.name.split("#")[1]: s for s in four if s.name.startswith(seg.name)}
+        assert set(copies) == {"tracked", "v1", "v2", "v3"}
+        # ... then copies elsewhere in the box, each with its own shift, tracked by the same models
+        for k in ("v2", "v3"):
+            assert not np.allclose(copies[k].points, copies["tracked"].points, equal_nan=True)
+            assert not np.allclose(copies[k].points, copies["v1"].points, equal_nan=True)
+        assert not np.allclose(copies["v2"].points, copies["v3"].points, equal_nan=True)
+    for bad in (0, 2.5):
+        cfg.gait_tracked_variants = bad
+        with pytest.raises(ValueError, match="gait_tracked_variants"):
+            _gait_sequences(tiny_bundle(), cfg, data)
