@@ -235,22 +235,22 @@ def gait_of(results: list[SegmentResult]) -> dict[str, float | int]:
     return gait_summary(np.concatenate(pred or [np.zeros(0)]), np.concatenate(true or [np.zeros(0)]))
 
 
-def gait_annotated(
-    runner: Runner, segments: list[D.Segment], within: list[np.ndarray] | None = None
-) -> tuple[dict[str, float | int], list[np.ndarray]]:
-    """Gait summary from annotated centres over gait segments, plus the per-segment logits (T, 4).
+def annotated_logits(runner: Runner, segments: list[D.Segment]) -> list[np.ndarray]:
+    """Gait logits (T, 4) from the annotated centres of each gait segment, the graph run over the whole segment."""
+    return [runner.gait(s.centers, s.period_ms) if len(s) else np.zeros((0, 4), np.float32) for s in segments]
 
-    The graph always runs over whole gait segments; `within` (one (T,) bool mask per segment) keeps only those
-    frames in the summary, such as the frames inside tracking segments (`tracked_frames`)."""
-    preds, true, per = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)], []
-    for i, seg in enumerate(segments):
-        lg = runner.gait(seg.centers, seg.period_ms) if len(seg) else np.zeros((0, 4), np.float32)
-        p = lg.argmax(-1)
-        per.append(lg)
+
+def gait_annotated(
+    segments: list[D.Segment], logits: list[np.ndarray], within: list[np.ndarray] | None = None
+) -> dict[str, float | int]:
+    """Gait summary from annotated centres over gait segments, from their `annotated_logits`; `within` (one (T,)
+    bool mask per segment) keeps only those frames, such as the frames inside tracking segments (`tracked_frames`)."""
+    preds, true = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)]
+    for i, (seg, lg) in enumerate(zip(segments, logits, strict=True)):
         m = (seg.gait > 0) & (True if within is None else within[i])
-        preds.append(p[m])
+        preds.append(lg.argmax(-1)[m])
         true.append(D.gait_classes(seg.gait[m]))
-    return gait_summary(np.concatenate(preds), np.concatenate(true)), per
+    return gait_summary(np.concatenate(preds), np.concatenate(true))
 
 
 def tracked_frames(gait_segments: list[D.Segment], tracking: list[D.Segment]) -> list[np.ndarray]:
@@ -304,10 +304,10 @@ def load_recordings(paths: list[str]) -> list[tuple[str, list[D.Segment], list[D
 
 
 def _double_support_of(
-    runner: Runner, results: list[SegmentResult], gait_segs: list[D.Segment], class_weights: np.ndarray | None
+    results: list[SegmentResult], gait_segs: list[D.Segment], ann: list[np.ndarray], class_weights: np.ndarray | None
 ) -> dict[str, dict[str, float | int]]:
-    """Double-support shares end to end (tracked frames) and from annotated centres (gait segments)."""
-    _, ann = gait_annotated(runner, gait_segs)
+    """Double-support shares end to end (tracked frames) and from annotated centres (gait segments, their
+    `annotated_logits` `ann`)."""
     return {
         "end_to_end": double_support(
             [r.gait_logits for r in results], [r.segment.gait for r in results], class_weights
@@ -328,29 +328,31 @@ def evaluate(
     frames inside tracking segments only (`gait_from_annotations_tracked`, the frames end to end gait counts).
     `class_weights` (the gait stage's, from its checkpoint or spec) adds double-support shares read with the
     weights undone."""
-    all_track, all_gait_segs, all_within, raw = [], [], [], {}
+    all_track, all_gait_segs, all_ann, all_within, raw = [], [], [], [], {}
     report: dict = {}
     per: dict = {}
     for name, tracking, gait_segs in recordings:
         res = run_segments(runner, tracking)
+        ann = annotated_logits(runner, gait_segs)
+        within = tracked_frames(gait_segs, tracking)
         raw[name] = res
         all_track.extend(res)
         all_gait_segs.extend(gait_segs)
-        within = tracked_frames(gait_segs, tracking)
+        all_ann.extend(ann)
         all_within.extend(within)
         if per_recording:
             per[name] = {
                 "tracking": tracking_of(res),
                 "gait": gait_of(res),
-                "gait_from_annotations": gait_annotated(runner, gait_segs)[0],
-                "gait_from_annotations_tracked": gait_annotated(runner, gait_segs, within)[0],
-                "double_support": _double_support_of(runner, res, gait_segs, class_weights),
+                "gait_from_annotations": gait_annotated(gait_segs, ann),
+                "gait_from_annotations_tracked": gait_annotated(gait_segs, ann, within),
+                "double_support": _double_support_of(res, gait_segs, ann, class_weights),
             }
     report["tracking"] = tracking_of(all_track)
     report["gait"] = gait_of(all_track)
-    report["gait_from_annotations"] = gait_annotated(runner, all_gait_segs)[0]
-    report["gait_from_annotations_tracked"] = gait_annotated(runner, all_gait_segs, all_within)[0]
-    report["double_support"] = _double_support_of(runner, all_track, all_gait_segs, class_weights)
+    report["gait_from_annotations"] = gait_annotated(all_gait_segs, all_ann)
+    report["gait_from_annotations_tracked"] = gait_annotated(all_gait_segs, all_ann, all_within)
+    report["double_support"] = _double_support_of(all_track, all_gait_segs, all_ann, class_weights)
     if any(r.segment.hidden is not None for r in all_track):
         report["tracking_occluded"], report["tracking_hidden_leg"] = occluded_of(all_track)
     if per_recording:

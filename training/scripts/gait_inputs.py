@@ -11,9 +11,11 @@ accuracy of the gait graph fed with
   differences, not in step with the walk);
 - `annotated-2f`, `annotated+2f`: the annotated centres of 2 frames (50 ms) earlier / later (a segment's ends held);
 - `tracked±4f`: the tracked centres averaged over a centred window of ±4 frames (as smooth as the annotations);
-and, per annotated phase, the mean tracked-minus-annotated offset of each leg (cm). A phase read better from
-`half-way` than from `shuffled` is carried by a difference in step with the walk, that is by the laser
-points rather than by noise.
+and, per annotated phase, the mean tracked-minus-annotated offset of each leg (cm). Every input runs through the
+graph over each tracking segment from a zero state, as end to end does; `evaluate`'s `gait_from_annotations_tracked`
+runs the annotated centres over whole gait segments, so its figure differs a little from `annotated` here. A
+phase read better from `half-way` than from `shuffled` is carried by a difference in step with the walk, that is
+by the laser points rather than by noise.
 
     .venv/bin/python training/scripts/gait_inputs.py OUT [DATA_DIR]   (default ../shared/data/ltgad-real)
 """
